@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(granfv LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(GRANFV_OPENMP "Build with OpenMP" ON)
+option(GRANFV_TESTS "Build the GoogleTest suite" ON)
+option(GRANFV_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+find_package(Gmsh REQUIRED)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+if(GRANFV_OPENMP)
+  find_package(OpenMP REQUIRED)
+endif()
+
+add_library(granfv_core
+  src/chute/profile.cpp
+  src/mesh/mesh.cpp
+  src/mesh/gmsh_io.cpp
+  src/scheme/options.cpp
+  src/solver/solver.cpp
+  src/io/scene.cpp
+  src/io/vtu.cpp
+  src/app/simulation.cpp)
+target_include_directories(granfv_core PUBLIC src)
+target_compile_options(granfv_core PRIVATE -Wall -Wextra)
+if(GRANFV_NATIVE)
+  target_compile_options(granfv_core PUBLIC -march=native)
+endif()
+target_link_libraries(granfv_core PUBLIC Gmsh::Gmsh ${VTK_LIBRARIES} tomlplusplus::tomlplusplus)
+if(GRANFV_OPENMP)
+  target_link_libraries(granfv_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+add_executable(granfv src/app/main.cpp)
+target_link_libraries(granfv PRIVATE granfv_core CLI11::CLI11)
+
+if(GRANFV_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,211 @@
+// granfv: the command-line front (SPEC §6).
+//   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]...
+//   granfv info MSH
+//   granfv run SCENE.toml [--out DIR] [--threads N] [--quiet]
+//   granfv bench [--cells N] [--steps N] [--threads N] [--order 1|2]
+// Exit codes: 0 success, 2 bad input, 3 the run broke down.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "app/simulation.hpp"
+#include "common/error.hpp"
+#include "io/scene.hpp"
+#include "mesh/gmsh_io.hpp"
+#include "mesh/mesh.hpp"
+#include "models/dry.hpp"
+#include "solver/solver.hpp"
+
+using namespace granfv;
+
+namespace {
+
+int command_info(const std::string& path) {
+  const RawMesh raw = load_mesh(path);
+  const MeshCheck check = check_mesh(raw);
+  std::printf("mesh        %s\n", path.c_str());
+  std::printf("nodes       %zu\ntriangles   %zu\nboundary    %zu edges\n", raw.nodes.size(), raw.triangles.size(),
+              raw.boundary_edges.size());
+  if (check.ok()) {
+    const Mesh m = build_mesh(raw);
+    double lmin = INFINITY, lmax = 0, rmin = INFINITY, bmin = INFINITY, bmax = -INFINITY;
+    for (int e = 0; e < m.n_edges; ++e) lmin = std::min(lmin, m.edge_length[e]), lmax = std::max(lmax, m.edge_length[e]);
+    for (int c = 0; c < m.n_cells; ++c) rmin = std::min(rmin, m.inradius[c]);
+    for (double b : m.node_b) bmin = std::min(bmin, b), bmax = std::max(bmax, b);
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (std::size_t i = 0; i < m.node_x.size(); ++i) {
+      x0 = std::min(x0, m.node_x[i]), x1 = std::max(x1, m.node_x[i]);
+      y0 = std::min(y0, m.node_y[i]), y1 = std::max(y1, m.node_y[i]);
+    }
+    double volume = 0;
+    for (int c = 0; c < m.n_cells; ++c) volume += m.area[c] * m.cell_bed[c];
+    std::printf("extent      x [%g, %g], y [%g, %g] m\n", x0, x1, y0, y1);
+    std::printf("area        %.6g m^2\n", m.total_area());
+    std::printf("edge length %.4g to %.4g m; smallest inradius %.4g m\n", lmin, lmax, rmin);
+    std::printf("bed         %.4g to %.4g m; obstacle volume %.6g m^3\n", bmin, bmax, volume);
+    std::map<std::string, int> count;
+    for (int e = 0; e < m.n_edges; ++e)
+      if (m.edge_boundary[e] >= 0) count[m.boundary_names[m.edge_boundary[e]]]++;
+    for (const auto& [name, k] : count) {
+      const bool known = name == "wall" || name == "outflow" || name == "inflow";
+      std::printf("boundary    %-12s %6d edges%s\n", name.c_str(), k, known ? "" : "  (a scene must map this name)");
+    }
+    std::printf("verdict     valid\n");
+    return 0;
+  }
+  std::printf("verdict     INVALID\n");
+  for (const auto& p : check.problems) std::printf("  - %s\n", p.c_str());
+  return 2;
+}
+
+int command_bench(double cells_target, int steps, int order, const std::string& json) {
+  // A fully wet square with a smooth surface perturbation: every cell does the full work.
+  const double size = std::sqrt(1.0 / (cells_target * 0.5 * std::sqrt(3.0) / 2.0 * 1.0));
+  const Mesh mesh = build_mesh(mesh_rectangle(0, 1, 0, 1, size));
+  SchemeOptions opt;
+  opt.order = order;
+  DryModel::Parameters p;
+  p.basal_friction_angle = 20.0 * M_PI / 180.0;
+  const ChuteProfile chute({ChuteSegment{1.0, 30.0 * M_PI / 180, 30.0 * M_PI / 180}});
+  Solver<DryModel> solver(mesh, chute, DryModel(p), opt, {BoundaryCondition{BoundaryKind::wall, {}}});
+  for (int c = 0; c < mesh.n_cells; ++c) {
+    const double x = mesh.centroid_x[c], y = mesh.centroid_y[c];
+    const double P[3] = {0.1 + 0.02 * std::sin(6 * x) * std::cos(5 * y), 0.5, 0.1};
+    solver.set_primitive(c, P);
+  }
+  solver.step(1e9);  // warm-up
+  solver.times = PhaseTimes{};
+  const long cs0 = solver.cell_steps;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) solver.step(1e9);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cs = static_cast<double>(solver.cell_steps - cs0);
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_max_threads();
+#endif
+  std::printf("bench dry model, order %d, ssp_rk2, %d cells, %d steps, %d thread(s)\n", order, mesh.n_cells, steps, threads);
+  std::printf("  wall %.3f s, %.1f ns per cell-step, %.3g cell-steps per second\n", wall, 1e9 * wall / cs, cs / wall);
+  for (int i = 0; i < PhaseTimes::n; ++i)
+    std::printf("  %-12s %7.1f ns per cell-step\n", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
+  if (!json.empty()) {
+    FILE* f = std::fopen(json.c_str(), "w");
+    if (!f) throw InputError(json, "", "cannot write the benchmark file");
+    std::fprintf(f, "{\"model\": \"dry\", \"order\": %d, \"cells\": %d, \"steps\": %d, \"threads\": %d, \"wall_s\": %.6f, "
+                    "\"ns_per_cell_step\": %.3f", order, mesh.n_cells, steps, threads, wall, 1e9 * wall / cs);
+    for (int i = 0; i < PhaseTimes::n; ++i)
+      std::fprintf(f, ", \"%s_ns\": %.3f", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
+    std::fprintf(f, "}\n");
+    std::fclose(f);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // gmsh's single-dash long option, as users know it from gmsh itself
+  std::vector<std::string> args(argv, argv + argc);
+  for (auto& a : args)
+    if (a == "-setnumber") a = "--setnumber";
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+
+  CLI::App app{"granfv: granular avalanches and debris flows past obstacles (central-upwind FV on triangles)"};
+  app.require_subcommand(1);
+
+  auto* mesh = app.add_subcommand("mesh", "mesh a .geo file to .msh");
+  std::string geo, msh;
+  std::vector<std::string> setnumber;
+  mesh->add_option("geo", geo, "the .geo file")->required();
+  mesh->add_option("-o,--output", msh, "the .msh to write (default: meshes/<name>.msh)");
+  mesh->add_option("--setnumber", setnumber, "NAME VALUE: override a DefineConstant")->expected(2)->take_all()->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+
+  auto* info = app.add_subcommand("info", "counts, sizes, bed range, boundary names and the validation verdict");
+  std::string info_path;
+  info->add_option("mesh", info_path, "a .msh (or .geo) file")->required();
+
+  auto* run = app.add_subcommand("run", "run a scene");
+  std::string scene_path, out_dir;
+  int threads = 0;
+  bool quiet = false;
+  run->add_option("scene", scene_path, "the scene .toml")->required();
+  run->add_option("--out", out_dir, "output directory (overrides [output] directory)");
+  run->add_option("--threads", threads, "OpenMP threads");
+  run->add_flag("--quiet", quiet, "no progress lines");
+
+  auto* bench = app.add_subcommand("bench", "ns per cell-step of the dry model on a fully wet square");
+  double bench_cells = 200000;
+  int bench_steps = 20, bench_order = 2;
+  std::string bench_json;
+  bench->add_option("--cells", bench_cells, "target number of triangles");
+  bench->add_option("--steps", bench_steps, "time steps measured");
+  bench->add_option("--order", bench_order, "1 or 2");
+  bench->add_option("--threads", threads, "OpenMP threads");
+  bench->add_option("--json", bench_json, "also write the result as JSON");
+
+  try {
+    app.parse(static_cast<int>(cargs.size()), cargs.data());
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#endif
+  try {
+    if (*mesh) {
+      GeoParameters params;
+      for (std::size_t i = 0; i + 1 < setnumber.size(); i += 2) {
+        try {
+          params.emplace_back(setnumber[i], std::stod(setnumber[i + 1]));
+        } catch (const std::exception&) {
+          throw InputError("command line", "-setnumber " + setnumber[i], "expected a number, found \"" + setnumber[i + 1] + "\"");
+        }
+      }
+      if (msh.empty()) msh = "meshes/" + std::filesystem::path(geo).stem().string() + ".msh";
+      const RawMesh raw = mesh_geo(geo, params);
+      const Mesh m = build_mesh(raw);  // validate before writing
+      mesh_geo(geo, params, msh);
+      std::printf("%s: %d triangles, %zu nodes -> %s\n", geo.c_str(), m.n_cells, m.node_x.size(), msh.c_str());
+      return 0;
+    }
+    if (*info) return command_info(info_path);
+    if (*bench) return command_bench(bench_cells, bench_steps, bench_order, bench_json);
+    if (*run) {
+      const Scene scene = read_scene(scene_path);
+      RunOptions opt;
+      opt.output_directory = out_dir;
+      opt.threads = threads;
+      opt.quiet = quiet;
+      const RunSummary s = run_scene(scene, opt);
+      const double ns = 1e9 * s.solver_seconds / static_cast<double>(s.cell_steps);
+      std::printf("%s: %ld steps, %ld cell-steps, %.3g cell-steps/s, %.1f ns per cell-step (solver), wall %.2f s, "
+                  "mass error %.2e (relative, outflow %.4g of %.4g)\n",
+                  scene.name.c_str(), s.steps, s.cell_steps, s.cell_steps / s.solver_seconds, ns, s.wall_seconds,
+                  s.relative_mass_error, s.mass_outflow, s.mass_initial);
+      std::printf("phases:");
+      for (int i = 0; i < PhaseTimes::n; ++i)
+        std::printf(" %s %.1f ns", PhaseTimes::names[i], 1e9 * s.phases.seconds[i] / static_cast<double>(s.cell_steps));
+      std::printf("\nwrote %d VTU files; open in ParaView: %s\n", s.outputs_written, s.pvd.c_str());
+      return 0;
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "granfv: error: %s\n", e.what());
+    return 2;
+  } catch (const RunFailure& e) {
+    std::fprintf(stderr, "granfv: run failed: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,63 @@
+// A scene run from file to outputs: scene -> mesh -> solver -> VTU/PVD, diagnostics, probes.
+// The composition layer over io/ and solver/; the granfv command is a thin front over it.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "io/scene.hpp"
+#include "mesh/mesh.hpp"
+#include "solver/solver.hpp"
+
+namespace granfv {
+
+struct RunOptions {
+  std::string output_directory;  // overrides the scene's when not empty
+  int threads = 0;               // 0: OpenMP's default
+  bool quiet = false;
+};
+
+struct RunSummary {
+  std::string pvd, diagnostics;
+  long steps = 0;
+  long cell_steps = 0;
+  double wall_seconds = 0, solver_seconds = 0;
+  double mass_initial = 0, mass_final = 0, mass_outflow = 0;
+  double relative_mass_error = 0;  // (final + outflow - initial) / initial
+  int outputs_written = 0;
+  PhaseTimes phases;
+};
+
+// Validates the scene, the mesh and the boundary mapping, then runs. Throws InputError before
+// anything is written; RunFailure (after writing the last good state) if the run breaks down.
+RunSummary run_scene(const Scene& scene, const RunOptions& options);
+
+// The mesh of a scene, validated (used by run_scene and by tests).
+Mesh load_scene_mesh(const Scene& scene);
+
+// Cell average of f(x, y) over cell c by the midpoint rule on a 4x4 subdivision (16 points).
+template <class F>
+double cell_average(const Mesh& m, int c, F&& f) {
+  const auto& t = m.cell_nodes[c];
+  const double x0 = m.node_x[t[0]], y0 = m.node_y[t[0]];
+  const double ax = m.node_x[t[1]] - x0, ay = m.node_y[t[1]] - y0;
+  const double bx = m.node_x[t[2]] - x0, by = m.node_y[t[2]] - y0;
+  constexpr int n = 4;
+  double sum = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      // upward sub-triangle centroid
+      double s = (i + 1.0 / 3.0) / n, r = (j + 1.0 / 3.0) / n;
+      sum += f(x0 + s * ax + r * bx, y0 + s * ay + r * by);
+      if (i + j < n - 1) {  // downward sub-triangle
+        s = (i + 2.0 / 3.0) / n, r = (j + 2.0 / 3.0) / n;
+        sum += f(x0 + s * ax + r * bx, y0 + s * ay + r * by);
+      }
+    }
+  return sum / (n * n);
+}
+
+// Sets the scene's initial state on a dry-model solver.
+template <class Model>
+void set_initial_state(Solver<Model>& solver, const InitialCondition& ic);
+
+}  // namespace granfv

@@ -1,0 +1,43 @@
+// The chute's reference surface (SPEC §2): a curve r(x) = (X(x), Z(x)) in the vertical plane,
+// parametrised by arc length x, times a straight cross-slope y. Inclination zeta(x) and
+// curvature kappa(x) = -dzeta/dx come from a list of segments: planes (constant zeta) and
+// circular arcs (zeta linear in x).
+#pragma once
+#include <array>
+#include <vector>
+
+namespace granfv {
+
+struct ChuteSegment {
+  double length;      // arc length of the segment [m]
+  double zeta_start;  // inclination at its upslope end [rad]
+  double zeta_end;    // inclination at its downslope end [rad]; equal to zeta_start for a plane
+};
+
+struct SlopeGeometry {  // local values the models need at a point
+  double sin_zeta, cos_zeta, kappa;
+};
+
+class ChuteProfile {
+ public:
+  ChuteProfile();  // a horizontal plane (zeta = 0 everywhere)
+  explicit ChuteProfile(std::vector<ChuteSegment> segments);
+
+  double zeta(double x) const;
+  double kappa(double x) const;
+  SlopeGeometry local(double x) const;
+  // Physical position of the point (x, y) at normal elevation e above the reference surface:
+  // (X(x) + e sin zeta, y, Z(x) - ... ) with X' = cos zeta, Z' = -sin zeta; outside the segments
+  // the end planes continue.
+  std::array<double, 3> to_physical(double x, double y, double e) const;
+  // Unit vectors of the local slope frame in physical space: downslope and bed normal.
+  std::array<double, 3> downslope(double x) const;
+  const std::vector<ChuteSegment>& segments() const { return segments_; }
+
+ private:
+  int segment_of(double x) const;
+  std::vector<ChuteSegment> segments_;
+  std::vector<double> x_start_, X_start_, Z_start_;
+};
+
+}  // namespace granfv

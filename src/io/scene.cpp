@@ -1,0 +1,342 @@
+#include "io/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "common/error.hpp"
+
+namespace granfv {
+namespace {
+
+constexpr double deg = M_PI / 180.0;
+
+std::string line_of(const toml::node& n) {
+  const auto& src = n.source();
+  return src.begin.line > 0 ? " (line " + std::to_string(src.begin.line) + ")" : "";
+}
+
+std::string describe(const toml::node& n) {
+  std::ostringstream s;
+  if (n.is_string()) s << '"' << n.as_string()->get() << '"';
+  else if (n.is_table()) s << "a table";
+  else if (n.is_array()) s << "an array";
+  else if (n.is_boolean()) s << (n.as_boolean()->get() ? "true" : "false");
+  else if (auto v = n.value<double>()) s << *v;
+  else s << "a value of another type";
+  return s.str();
+}
+
+// Reads one table with the keys it allows; reports unknown keys.
+class Section {
+ public:
+  Section(const std::string& file, const std::string& name, const toml::table* table, std::set<std::string> allowed)
+      : file_(file), name_(name), table_(table) {
+    if (!table_) return;
+    for (const auto& [key, node] : *table_)
+      if (!allowed.count(std::string(key.str())))
+        fail(std::string(key.str()), "unknown key" + line_of(node) + " (allowed: " + join(allowed) + ")");
+  }
+  bool present() const { return table_ != nullptr; }
+  bool has(const std::string& key) const { return table_ && table_->contains(key); }
+
+  double number(const std::string& key, double lo, double hi, const std::string& unit, const double* fallback = nullptr,
+                bool open_hi = false) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(key, "missing (expected a number" + range(lo, hi, open_hi) + unit + ")");
+    }
+    std::optional<double> v = n->value<double>();
+    if (!v || !(n->is_floating_point() || n->is_integer()))
+      fail(key, "expected a number" + unit + ", found " + describe(*n) + line_of(*n));
+    if (!(*v >= lo) || !(open_hi ? *v < hi : *v <= hi)) {
+      std::ostringstream s;
+      s << "expected a number" << range(lo, hi, open_hi) << unit << ", found " << *v << line_of(*n);
+      fail(key, s.str());
+    }
+    return *v;
+  }
+  double number_or(const std::string& key, double fallback, double lo, double hi, const std::string& unit = "",
+                   bool open_hi = false) const {
+    return number(key, lo, hi, unit, &fallback, open_hi);
+  }
+  std::string string(const std::string& key, const std::set<std::string>& choices, const std::string* fallback = nullptr) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(key, "missing (expected one of: " + join(choices) + ")");
+    }
+    if (!n->is_string()) fail(key, "expected a string, found " + describe(*n) + line_of(*n));
+    std::string v = n->as_string()->get();
+    if (!choices.empty() && !choices.count(v))
+      fail(key, "expected one of: " + join(choices) + "; found \"" + v + "\"" + line_of(*n));
+    return v;
+  }
+  std::string any_string(const std::string& key, const std::string& fallback, bool required = false) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) {
+      if (required) fail(key, "missing (expected a string)");
+      return fallback;
+    }
+    if (!n->is_string()) fail(key, "expected a string, found " + describe(*n) + line_of(*n));
+    return n->as_string()->get();
+  }
+  bool boolean(const std::string& key, bool fallback) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) return fallback;
+    if (!n->is_boolean()) fail(key, "expected true or false, found " + describe(*n) + line_of(*n));
+    return n->as_boolean()->get();
+  }
+  std::vector<double> numbers(const std::string& key, std::size_t size = 0) const {  // size 0: any length
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) return {};
+    const toml::array* a = n->as_array();
+    if (!a) fail(key, "expected an array of numbers, found " + describe(*n) + line_of(*n));
+    std::vector<double> out;
+    for (const auto& item : *a) {
+      if (!(item.is_floating_point() || item.is_integer()))
+        fail(key, "expected an array of numbers, found the element " + describe(item) + line_of(*n));
+      out.push_back(*item.value<double>());
+    }
+    if (size && out.size() != size)
+      fail(key, "expected " + std::to_string(size) + " numbers, found " + std::to_string(out.size()) + line_of(*n));
+    return out;
+  }
+  const toml::table* table(const std::string& key) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(key, "expected a table, found " + describe(*n) + line_of(*n));
+    return n->as_table();
+  }
+  const toml::array* array(const std::string& key) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) return nullptr;
+    if (!n->is_array()) fail(key, "expected an array, found " + describe(*n) + line_of(*n));
+    return n->as_array();
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(file_, name_.empty() ? key : "[" + name_ + "] " + key, what);
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  static std::string join(const std::set<std::string>& s) {
+    std::string out;
+    for (const auto& k : s) out += (out.empty() ? "" : ", ") + k;
+    return out;
+  }
+  static std::string range(double lo, double hi, bool open_hi) {
+    std::ostringstream s;
+    if (std::isinf(hi)) s << " >= " << lo;
+    else s << " in [" << lo << ", " << hi << (open_hi ? ")" : "]");
+    return s.str();
+  }
+  std::string file_, name_;
+  const toml::table* table_;
+};
+
+const toml::table* sub(const std::string& file, const toml::table& root, const std::string& key, bool required) {
+  const toml::node* n = root.get(key);
+  if (!n) {
+    if (required) throw InputError(file, "[" + key + "]", "missing section");
+    return nullptr;
+  }
+  if (!n->is_table()) throw InputError(file, key, "expected a table [" + key + "]" + line_of(*n));
+  return n->as_table();
+}
+
+BoundaryKind kind_of(const std::string& s) {
+  return s == "wall" ? BoundaryKind::wall : s == "outflow" ? BoundaryKind::outflow : BoundaryKind::inflow;
+}
+
+}  // namespace
+
+BoundarySpec Scene::boundary_for(const std::string& mesh_name, const std::string& mesh_source) const {
+  auto it = boundaries.find(mesh_name);
+  if (it != boundaries.end()) return it->second;
+  if (mesh_name == "wall" || mesh_name == "outflow") return BoundarySpec{kind_of(mesh_name), 0, {}};
+  if (mesh_name == "inflow")
+    throw InputError(file, "[boundaries] inflow", "the mesh " + mesh_source +
+                                                      " has an \"inflow\" boundary: give its state as "
+                                                      "inflow = { kind = \"inflow\", depth = ..., velocity = [u, v] }");
+  throw InputError(file, "[boundaries]", "the mesh " + mesh_source + " has the boundary name \"" + mesh_name +
+                                             "\", which is neither wall, outflow nor inflow; map it, e.g. " + mesh_name +
+                                             " = \"wall\"");
+}
+
+Scene read_scene(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << "line " << e.source().begin.line;
+    if (e.source().begin.line == 0) throw InputError(path, "", "cannot read the scene file: " + std::string(e.description()));
+    throw InputError(path, s.str(), "TOML syntax error: " + std::string(e.description()));
+  }
+  Scene sc;
+  sc.file = path;
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  Section top(path, "", &root,
+              {"name", "description", "mesh", "chute", "model", "initial", "boundaries", "time", "numerics", "output"});
+  sc.name = top.any_string("name", std::filesystem::path(path).stem().string());
+  top.any_string("description", "");
+
+  // [mesh]
+  Section mesh(path, "mesh", sub(path, root, "mesh", true), {"file", "parameters"});
+  const std::string mesh_file = mesh.any_string("file", "", true);
+  sc.mesh_file = (dir / mesh_file).lexically_normal().string();
+  if (!std::filesystem::exists(sc.mesh_file))
+    mesh.fail("file", "the mesh file \"" + mesh_file + "\" (resolved to " + sc.mesh_file + ") does not exist");
+  if (const toml::table* p = mesh.table("parameters")) {
+    for (const auto& [key, node] : *p) {
+      if (!(node.is_floating_point() || node.is_integer()))
+        throw InputError(path, "[mesh.parameters] " + std::string(key.str()),
+                         "expected a number (a .geo DefineConstant), found " + describe(node) + line_of(node));
+      sc.geo_parameters.emplace_back(std::string(key.str()), *node.value<double>());
+    }
+  }
+
+  // [chute]: a list of segments; absent means a horizontal plane
+  Section chute(path, "chute", sub(path, root, "chute", false), {"segments"});
+  if (const toml::array* segs = chute.array("segments")) {
+    int i = 0;
+    for (const auto& item : *segs) {
+      const std::string name = "chute.segments[" + std::to_string(i++) + "]";
+      if (!item.is_table()) throw InputError(path, name, "expected a table { kind = ..., length = ... }" + line_of(item));
+      Section s(path, name, item.as_table(), {"kind", "length", "angle", "angle_start", "angle_end"});
+      const std::string kind = s.string("kind", {"plane", "arc"});
+      const double length = s.number("length", 1e-9, INFINITY, " m");
+      if (kind == "plane") {
+        const double a = s.number("angle", -89.9, 89.9, " degrees") * deg;
+        sc.chute.push_back({length, a, a});
+      } else {
+        const double a0 = s.number("angle_start", -89.9, 89.9, " degrees") * deg;
+        const double a1 = s.number("angle_end", -89.9, 89.9, " degrees") * deg;
+        sc.chute.push_back({length, a0, a1});
+      }
+    }
+  }
+  if (sc.chute.empty()) sc.chute.push_back({1.0, 0.0, 0.0});
+
+  // [model]
+  Section model(path, "model", sub(path, root, "model", true),
+                {"kind", "basal_friction_angle", "gravity", "earth_pressure_coefficient"});
+  sc.model = model.string("kind", {"dry"});
+  sc.dry.basal_friction_angle = model.number("basal_friction_angle", 0.0, 90.0, " degrees", nullptr, true) * deg;
+  sc.dry.gravity = model.number_or("gravity", 9.81, 0.0, 1000.0, " m/s^2");
+  sc.dry.earth_pressure_coefficient = model.number_or("earth_pressure_coefficient", 1.0, 1.0, 1.0, " (only K = 1 is implemented)");
+
+  // [initial]
+  Section init(path, "initial", sub(path, root, "initial", true),
+               {"kind", "center", "radius", "offset", "x0", "depth_left", "depth_right", "level", "depth", "velocity"});
+  auto& ic = sc.initial;
+  ic.kind = init.string("kind", {"spherical_cap", "dam_break", "lake", "uniform"});
+  if (ic.kind == "spherical_cap") {
+    const auto c = init.numbers("center", 2);
+    if (c.empty()) init.fail("center", "missing (expected [x0, y0] in m)");
+    ic.center = {c[0], c[1]};
+    ic.radius = init.number("radius", 1e-9, INFINITY, " m");
+    ic.offset = init.number("offset", -INFINITY, INFINITY, " m");
+    if (ic.offset >= ic.radius) init.fail("offset", "must be smaller than radius, or the cap is empty");
+  } else if (ic.kind == "dam_break") {
+    ic.x0 = init.number("x0", -INFINITY, INFINITY, " m");
+    ic.depth_left = init.number("depth_left", 0.0, INFINITY, " m");
+    ic.depth_right = init.number("depth_right", 0.0, INFINITY, " m");
+  } else if (ic.kind == "lake") {
+    ic.level = init.number("level", -INFINITY, INFINITY, " m");
+  } else {
+    ic.depth = init.number("depth", 0.0, INFINITY, " m");
+  }
+  if (init.has("velocity")) {
+    const auto v = init.numbers("velocity", 2);
+    ic.velocity = {v[0], v[1]};
+  }
+
+  // [boundaries]: mesh name = "wall" | "outflow" | { kind = "inflow", depth = .., velocity = [..] }
+  if (const toml::table* b = sub(path, root, "boundaries", false)) {
+    for (const auto& [key, node] : *b) {
+      const std::string name(key.str());
+      BoundarySpec spec;
+      if (node.is_string()) {
+        const std::string k = node.as_string()->get();
+        if (k != "wall" && k != "outflow")
+          throw InputError(path, "[boundaries] " + name,
+                           "expected \"wall\", \"outflow\" or an inflow table, found \"" + k + "\"" + line_of(node));
+        spec.kind = kind_of(k);
+      } else if (node.is_table()) {
+        Section s(path, "boundaries." + name, node.as_table(), {"kind", "depth", "velocity"});
+        spec.kind = kind_of(s.string("kind", {"wall", "outflow", "inflow"}));
+        if (spec.kind == BoundaryKind::inflow) {
+          spec.depth = s.number("depth", 0.0, INFINITY, " m");
+          const auto v = s.numbers("velocity", 2);
+          if (v.empty()) s.fail("velocity", "missing (expected [u, v] in m/s)");
+          spec.velocity = {v[0], v[1]};
+        }
+      } else {
+        throw InputError(path, "[boundaries] " + name, "expected a string or a table, found " + describe(node) + line_of(node));
+      }
+      sc.boundaries[name] = spec;
+    }
+  }
+
+  // [time]
+  Section time(path, "time", sub(path, root, "time", true),
+               {"end", "output_interval", "output_times", "max_steps", "min_time_step"});
+  sc.end_time = time.number("end", 0.0, INFINITY, " s");
+  sc.output_interval = time.number_or("output_interval", sc.end_time, 1e-12, INFINITY, " s");
+  sc.output_times = time.numbers("output_times");
+  for (double t : sc.output_times)
+    if (t < 0 || t > sc.end_time) time.fail("output_times", "every time must lie in [0, end]; found " + std::to_string(t));
+  sc.max_steps = static_cast<long>(time.number_or("max_steps", 1e8, 1.0, 1e15));
+  sc.min_time_step = time.number_or("min_time_step", 1e-10, 0.0, INFINITY, " s");
+
+  // [numerics]
+  Section num(path, "numerics", sub(path, root, "numerics", false),
+              {"order", "limiter", "time_integrator", "edge_gauss_points", "cfl", "desingularisation_depth", "draining",
+               "wet_dry_reconstruction", "rest_preserving"});
+  auto& o = sc.numerics;
+  const double order = num.number_or("order", 2, 1, 2);
+  if (order != 1 && order != 2) num.fail("order", "expected 1 or 2");
+  o.order = static_cast<int>(order);
+  const std::string minmod = "minmod", rk2 = "ssp_rk2";
+  const std::string lim = num.string("limiter", {"minmod", "barth_jespersen", "none"}, &minmod);
+  o.limiter = lim == "minmod" ? Limiter::minmod : lim == "barth_jespersen" ? Limiter::barth_jespersen : Limiter::none;
+  const std::string ti = num.string("time_integrator", {"euler", "ssp_rk2", "ssp_rk3"}, &rk2);
+  o.time_integrator = ti == "euler" ? TimeIntegrator::euler : ti == "ssp_rk2" ? TimeIntegrator::ssp_rk2 : TimeIntegrator::ssp_rk3;
+  const double gp = num.number_or("edge_gauss_points", 1, 1, 2);
+  if (gp != 1 && gp != 2) num.fail("edge_gauss_points", "expected 1 or 2");
+  o.edge_gauss_points = static_cast<int>(gp);
+  o.cfl = num.number_or("cfl", 0.45, 1e-6, 1.0, "", true);
+  o.desingularisation_depth = num.number_or("desingularisation_depth", 1e-5, 0.0, 1.0, " m");
+  o.draining = num.boolean("draining", true);
+  o.wet_dry_reconstruction = num.boolean("wet_dry_reconstruction", true);
+  o.rest_preserving = num.boolean("rest_preserving", true);
+
+  // [output]
+  Section out(path, "output", sub(path, root, "output", false),
+              {"directory", "frame", "fields", "at_rest_depth", "at_rest_speed", "front_depth", "probes"});
+  sc.output_directory = out.any_string("directory", "out");
+  const std::string physical = "physical";
+  sc.physical_frame = out.string("frame", {"physical", "flat"}, &physical) == "physical";
+  sc.write_fields = out.boolean("fields", true);
+  sc.at_rest_depth = out.number_or("at_rest_depth", 1e-3, 0.0, INFINITY, " m");
+  sc.at_rest_speed = out.number_or("at_rest_speed", 1e-3, 0.0, INFINITY, " m/s");
+  sc.front_depth = out.number_or("front_depth", 1e-3, 0.0, INFINITY, " m");
+  if (const toml::array* probes = out.array("probes")) {
+    int i = 0;
+    for (const auto& item : *probes) {
+      const std::string name = "output.probes[" + std::to_string(i++) + "]";
+      if (!item.is_table()) throw InputError(path, name, "expected a table { name = ..., x = ..., y = ... }" + line_of(item));
+      Section s(path, name, item.as_table(), {"name", "x", "y"});
+      sc.probes.push_back({s.any_string("name", "", true), s.number("x", -INFINITY, INFINITY, " m"),
+                           s.number_or("y", 0.0, -INFINITY, INFINITY, " m")});
+    }
+  }
+  return sc;
+}
+
+}  // namespace granfv

@@ -1,0 +1,71 @@
+// Scene files (TOML, SPEC §6, scenes.md): everything a run depends on. read_scene validates the
+// whole file before anything is written: unknown keys, missing keys, wrong types and values out
+// of range are InputErrors naming the file, the key and its line.
+#pragma once
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "chute/profile.hpp"
+#include "mesh/gmsh_io.hpp"
+#include "models/dry.hpp"
+#include "scheme/options.hpp"
+#include "solver/solver.hpp"
+
+namespace granfv {
+
+struct InitialCondition {
+  std::string kind;                      // spherical_cap | dam_break | lake | uniform
+  std::array<double, 2> center{};        // spherical_cap: (x0, y0)
+  double radius = 0, offset = 0;         // spherical_cap: R, h0 (h = sqrt(R² - r²) - h0)
+  double x0 = 0, depth_left = 0, depth_right = 0;  // dam_break along x
+  double level = 0;                      // lake: surface w = h + b
+  double depth = 0;                      // uniform
+  std::array<double, 2> velocity{};      // initial velocity where there is material
+};
+
+struct BoundarySpec {
+  BoundaryKind kind = BoundaryKind::wall;
+  double depth = 0;
+  std::array<double, 2> velocity{};
+};
+
+struct Probe {
+  std::string name;
+  double x = 0, y = 0;
+};
+
+struct Scene {
+  std::string file;       // the scene file as given
+  std::string name;       // output base name (default: file stem)
+  // mesh
+  std::string mesh_file;  // resolved relative to the scene file
+  GeoParameters geo_parameters;
+  // chute
+  std::vector<ChuteSegment> chute;
+  // model
+  std::string model = "dry";
+  DryModel::Parameters dry;
+  InitialCondition initial;
+  std::map<std::string, BoundarySpec> boundaries;  // mesh name -> kind (wall, outflow, inflow map to themselves)
+  // time
+  double end_time = 0, output_interval = 0;
+  std::vector<double> output_times;
+  long max_steps = 100000000;
+  double min_time_step = 1e-10;
+  SchemeOptions numerics;
+  // output
+  std::string output_directory = "out";
+  bool physical_frame = true;
+  bool write_fields = true;
+  double at_rest_depth = 1e-3, at_rest_speed = 1e-3, front_depth = 1e-3;
+  std::vector<Probe> probes;
+
+  // The kind for a mesh boundary name; throws InputError when it is neither known nor mapped.
+  BoundarySpec boundary_for(const std::string& mesh_name, const std::string& mesh_file) const;
+};
+
+Scene read_scene(const std::string& path);
+
+}  // namespace granfv

@@ -1,0 +1,88 @@
+#include "io/vtu.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace granfv {
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".part";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+    f << text;
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void write_vtu(const std::string& path, const Mesh& mesh, const ChuteProfile& chute, bool physical,
+               const std::vector<CellField>& fields) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  const int nn = static_cast<int>(mesh.node_x.size());
+  points->SetNumberOfPoints(nn);
+  for (int i = 0; i < nn; ++i) {
+    if (physical) {
+      const auto p = chute.to_physical(mesh.node_x[i], mesh.node_y[i], mesh.node_b[i]);
+      points->SetPoint(i, p[0], p[1], p[2]);
+    } else {
+      points->SetPoint(i, mesh.node_x[i], mesh.node_y[i], mesh.node_b[i]);
+    }
+  }
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(points);
+  grid->Allocate(mesh.n_cells);
+  for (int c = 0; c < mesh.n_cells; ++c) {
+    vtkIdType ids[3] = {mesh.cell_nodes[c][0], mesh.cell_nodes[c][1], mesh.cell_nodes[c][2]};
+    grid->InsertNextCell(VTK_TRIANGLE, 3, ids);
+  }
+  for (const auto& f : fields) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(f.name.c_str());
+    a->SetNumberOfComponents(f.components);
+    a->SetNumberOfTuples(mesh.n_cells);
+    for (std::size_t i = 0; i < f.values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), f.values[i]);
+    grid->GetCellData()->AddArray(a);
+  }
+  vtkNew<vtkDoubleArray> bed;
+  bed->SetName("bed");
+  bed->SetNumberOfTuples(nn);
+  for (int i = 0; i < nn; ++i) bed->SetValue(i, mesh.node_b[i]);
+  grid->GetPointData()->AddArray(bed);
+
+  const std::string tmp = path + ".part";
+  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(grid);
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();  // raw binary
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + tmp);
+  std::filesystem::rename(tmp, path);
+}
+
+void PvdWriter::add(double time, const std::string& vtu_file_name) {
+  entries_.emplace_back(time, vtu_file_name);
+  std::ostringstream s;
+  s.precision(10);
+  s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+       "  <Collection>\n";
+  for (const auto& [t, f] : entries_) s << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << f << "\"/>\n";
+  s << "  </Collection>\n</VTKFile>\n";
+  write_file_atomically(path_, s.str());
+}
+
+}  // namespace granfv

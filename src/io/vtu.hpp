@@ -1,0 +1,39 @@
+// VTU time series for ParaView (SPEC §5): one compressed binary .vtu per output time, through
+// VTK's XML writer, and a .pvd collection that always lists only complete files. Every file is
+// written to a temporary name and renamed.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "chute/profile.hpp"
+#include "mesh/mesh.hpp"
+
+namespace granfv {
+
+struct CellField {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;  // components * n_cells, interleaved
+};
+
+// Writes the mesh with cell fields; point data "bed". physical: points on the bent chute
+// (SPEC §2 embedding with e = b), else the flat (x, y, b) frame.
+void write_vtu(const std::string& path, const Mesh& mesh, const ChuteProfile& chute, bool physical,
+               const std::vector<CellField>& fields);
+
+class PvdWriter {
+ public:
+  explicit PvdWriter(std::string path) : path_(std::move(path)) {}
+  void add(double time, const std::string& vtu_file_name);  // rewrites the .pvd
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+// Writes text to path through a temporary file and a rename.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace granfv

@@ -1,0 +1,192 @@
+#include "mesh/gmsh_io.hpp"
+
+#include <gmsh.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "common/error.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace granfv {
+namespace {
+
+// One gmsh API session: initialize (with -setnumber arguments) ... finalize.
+class GmshSession {
+ public:
+  explicit GmshSession(const GeoParameters& parameters) {
+#ifdef _OPENMP
+    threads_ = omp_get_max_threads();  // gmsh sets OpenMP's thread count: restored on finalize
+#endif
+    args_.push_back("granfv");
+    for (const auto& [name, value] : parameters) {
+      std::ostringstream v;
+      v.precision(17);
+      v << value;
+      args_.insert(args_.end(), {"-setnumber", name, v.str()});
+    }
+    std::vector<char*> argv;
+    for (auto& a : args_) argv.push_back(a.data());
+    gmsh::initialize(static_cast<int>(argv.size()), argv.data(), false);
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::option::setNumber("General.Verbosity", 1);
+  }
+  ~GmshSession() {
+    gmsh::finalize();
+#ifdef _OPENMP
+    omp_set_num_threads(threads_);
+#endif
+  }
+  GmshSession(const GmshSession&) = delete;
+  GmshSession& operator=(const GmshSession&) = delete;
+
+ private:
+  std::vector<std::string> args_;
+  int threads_ = 1;
+};
+
+// What gmsh reported: its API throws the last error (a std::string, or std::exception).
+std::string gmsh_error() {
+  std::string error;
+  try {
+    gmsh::logger::getLastError(error);
+  } catch (...) {
+  }
+  return error.empty() ? "unknown gmsh error" : error;
+}
+
+void require_file(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path, "", "cannot open the file (expected a readable mesh or .geo file)");
+}
+
+// Pulls the current gmsh model's 2-D mesh into a RawMesh.
+RawMesh extract(const std::string& source) {
+  RawMesh raw;
+  raw.source = source;
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coords, params;
+  gmsh::model::mesh::getNodes(node_tags, coords, params, -1, -1, false, false);
+  std::map<std::size_t, int> index;
+  for (std::size_t i = 0; i < node_tags.size(); ++i) {
+    index[node_tags[i]] = static_cast<int>(i);
+    raw.nodes.push_back({coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]});
+  }
+  std::vector<int> types;
+  gmsh::model::mesh::getElementTypes(types, 2);
+  for (int type : types) {
+    if (type == 2) continue;
+    std::string name;
+    int dim, order, n_nodes, n_primary;
+    std::vector<double> local;
+    gmsh::model::mesh::getElementProperties(type, name, dim, order, n_nodes, local, n_primary);
+    throw InputError(source, "2-D elements",
+                     "found element type '" + name + "' (expected 3-node triangles only; mixed 2-D element types are not supported)");
+  }
+  if (!types.empty()) {
+    std::vector<std::size_t> element_tags, element_nodes;
+    gmsh::model::mesh::getElementsByType(2, element_tags, element_nodes, -1);
+    for (std::size_t i = 0; i < element_tags.size(); ++i)
+      raw.triangles.push_back({index.at(element_nodes[3 * i]), index.at(element_nodes[3 * i + 1]),
+                               index.at(element_nodes[3 * i + 2])});
+  }
+  gmsh::vectorpair groups;
+  gmsh::model::getPhysicalGroups(groups, 1);
+  for (const auto& [dim, tag] : groups) {
+    std::string name;
+    gmsh::model::getPhysicalName(dim, tag, name);
+    if (name.empty()) name = std::to_string(tag);
+    int name_index = -1;
+    for (std::size_t k = 0; k < raw.boundary_names.size(); ++k)
+      if (raw.boundary_names[k] == name) name_index = static_cast<int>(k);
+    if (name_index < 0) {
+      name_index = static_cast<int>(raw.boundary_names.size());
+      raw.boundary_names.push_back(name);
+    }
+    std::vector<int> entities;
+    gmsh::model::getEntitiesForPhysicalGroup(dim, tag, entities);
+    for (int entity : entities) {
+      std::vector<std::size_t> element_tags, element_nodes;
+      gmsh::model::mesh::getElementsByType(1, element_tags, element_nodes, entity);
+      for (std::size_t i = 0; i < element_tags.size(); ++i)
+        raw.boundary_edges.push_back({index.at(element_nodes[2 * i]), index.at(element_nodes[2 * i + 1]), name_index});
+    }
+  }
+  return raw;
+}
+
+}  // namespace
+
+RawMesh read_msh(const std::string& path) {
+  require_file(path);
+  GmshSession session({});
+  try {
+    gmsh::open(path);
+  } catch (...) {
+    throw InputError(path, "", "gmsh cannot read it: " + gmsh_error());
+  }
+  return extract(path);
+}
+
+RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out) {
+  require_file(geo_path);
+  GmshSession session(parameters);
+  try {
+    gmsh::open(geo_path);
+    gmsh::model::mesh::generate(2);
+  } catch (...) {
+    throw InputError(geo_path, "", "gmsh failed to mesh it: " + gmsh_error());
+  }
+  RawMesh raw = extract(geo_path);
+  if (!msh_out.empty()) {
+    const std::filesystem::path out(msh_out);
+    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+    const std::string tmp = msh_out + ".part.msh";
+    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    gmsh::write(tmp);
+    std::filesystem::rename(tmp, msh_out);
+  }
+  return raw;
+}
+
+RawMesh load_mesh(const std::string& path, const GeoParameters& parameters) {
+  const auto ext = std::filesystem::path(path).extension().string();
+  if (ext == ".geo") return mesh_geo(path, parameters);
+  if (ext == ".msh") return read_msh(path);
+  throw InputError(path, "", "unknown mesh file extension '" + ext + "' (expected .msh or .geo)");
+}
+
+}  // namespace granfv
+
+namespace granfv {
+
+RawMesh mesh_rectangle(double x0, double x1, double y0, double y1, double size, const std::array<std::string, 4>& names) {
+  GmshSession session({});
+  gmsh::model::add("rectangle");
+  namespace geo = gmsh::model::geo;
+  const int p1 = geo::addPoint(x0, y0, 0, size), p2 = geo::addPoint(x1, y0, 0, size);
+  const int p3 = geo::addPoint(x1, y1, 0, size), p4 = geo::addPoint(x0, y1, 0, size);
+  const int l[4] = {geo::addLine(p1, p2), geo::addLine(p2, p3), geo::addLine(p3, p4), geo::addLine(p4, p1)};
+  const int loop = geo::addCurveLoop({l[0], l[1], l[2], l[3]});
+  const int surface = geo::addPlaneSurface({loop});
+  geo::synchronize();
+  std::map<std::string, std::vector<int>> groups;
+  for (int i = 0; i < 4; ++i) groups[names[i]].push_back(l[i]);
+  for (const auto& [name, lines] : groups) {
+    const int tag = gmsh::model::addPhysicalGroup(1, lines);
+    gmsh::model::setPhysicalName(1, tag, name);
+  }
+  const int st = gmsh::model::addPhysicalGroup(2, {surface});
+  gmsh::model::setPhysicalName(2, st, "domain");
+  gmsh::option::setNumber("Mesh.Algorithm", 6);
+  gmsh::model::mesh::generate(2);
+  return extract("rectangle");
+}
+
+}  // namespace granfv

@@ -1,0 +1,36 @@
+// Reading and generating meshes through the gmsh C++ API (.msh 4.1 and 2.2, .geo).
+#pragma once
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+
+namespace granfv {
+
+using GeoParameters = std::vector<std::pair<std::string, double>>;  // gmsh -setnumber NAME VALUE
+
+// Reads the 3-node triangles, the nodes (z = bed elevation) and the named boundary lines of a
+// .msh file. Throws InputError for unreadable files or element types other than 3-node triangles.
+RawMesh read_msh(const std::string& path);
+
+// Meshes a .geo file in 2-D with the given parameters (DefineConstant overrides) and returns
+// the triangulation; writes it to msh_out when that is not empty (written to a temporary name,
+// then renamed).
+RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out = "");
+
+// Either of the above, by the file's extension.
+RawMesh load_mesh(const std::string& path, const GeoParameters& parameters = {});
+
+}  // namespace granfv
+
+namespace granfv {
+
+// An unstructured (frontal-Delaunay) triangulation of the rectangle [x0, x1] x [y0, y1] with
+// target size h, made with the gmsh API: for tests and benchmarks. Boundary names, in the order
+// bottom (y = y0), right (x = x1), top (y = y1), left (x = x0).
+RawMesh mesh_rectangle(double x0, double x1, double y0, double y1, double size,
+                       const std::array<std::string, 4>& names = {"wall", "wall", "wall", "wall"});
+
+}  // namespace granfv

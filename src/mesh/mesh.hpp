@@ -1,0 +1,56 @@
+// The triangulated chute in the flat (x, y) plane, structure of arrays, with the geometry the
+// finite-volume scheme needs precomputed (deal.II step-69's "OfflineData").
+// Node bed elevation b comes from the mesh node's third coordinate (SPEC §2).
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+namespace granfv {
+
+// A triangulation as read from a file, before validation and renumbering.
+struct RawMesh {
+  std::string source;                          // file name, for error messages
+  std::vector<std::array<double, 3>> nodes;    // x, y, bed elevation
+  std::vector<std::array<int, 3>> triangles;   // node indices
+  struct BoundaryEdge { int a, b; int name; }; // node indices, index into boundary_names
+  std::vector<BoundaryEdge> boundary_edges;
+  std::vector<std::string> boundary_names;
+};
+
+struct Mesh {
+  std::string source;
+  // nodes
+  std::vector<double> node_x, node_y, node_b;
+  // cells
+  int n_cells = 0;
+  std::vector<std::array<int, 3>> cell_nodes;      // counter-clockwise in (x, y)
+  std::vector<std::array<int, 3>> cell_edges;      // local edge i joins nodes i and i+1
+  std::vector<std::array<int, 3>> cell_neighbors;  // across local edge i; -1 on the boundary
+  std::vector<double> area, centroid_x, centroid_y, inradius;
+  std::vector<double> cell_bed;                    // bed at the centroid = cell average of the linear bed
+  std::vector<std::array<double, 2>> cell_bed_gradient;
+  // edges: normal (nx, ny) is the unit normal pointing from cell left into cell right
+  int n_edges = 0;
+  std::vector<std::array<int, 2>> edge_cells;      // left, right (-1 on the boundary)
+  std::vector<std::array<int, 2>> edge_nodes;      // node a, node b (left cell sees them counter-clockwise)
+  std::vector<double> edge_length, edge_nx, edge_ny;
+  std::vector<int> edge_boundary;                  // -1 interior, else index into boundary_names
+  std::vector<std::string> boundary_names;
+
+  double total_area() const;
+  bool is_boundary(int e) const { return edge_cells[e][1] < 0; }
+};
+
+struct MeshCheck {  // a validation verdict: empty problems means valid
+  std::vector<std::string> problems;
+  bool ok() const { return problems.empty(); }
+};
+
+// Validates the raw triangulation's projection onto (x, y) (SPEC §2): triangles present,
+// no degenerate or inverted triangles, no folded or overlapping projection, every boundary
+// edge named. Throws InputError naming the file and the first problems found.
+Mesh build_mesh(const RawMesh& raw, bool renumber = true);
+MeshCheck check_mesh(const RawMesh& raw);
+
+}  // namespace granfv

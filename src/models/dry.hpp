@@ -1,0 +1,99 @@
+// Dry granular flow, Savage–Hutter type (paper eqs. 25–29; SPEC §3.1). Physics only.
+//   U = (h, hu, hv),  F·n = (h u_n, hu u_n + p n_x, hv u_n + p n_y),  p = g cos(zeta) h²/2.
+//   Sources: s = h g sin(zeta) e_x - (u/|u|) tan(delta) N - g cos(zeta) h grad b,
+//   N = max(0, h (g cos zeta + kappa u²)) (lift-off over convex bends clamps it at 0).
+// The bed term is discretised by the scheme (well-balanced); the Coulomb term is applied as an
+// implicit projection (Mangeney-Castelnau et al. 2003) in implicit_step.
+#pragma once
+#include <cmath>
+
+#include "chute/profile.hpp"
+
+namespace granfv {
+
+struct DryModel {
+  static constexpr int n_cons = 3;  // h, hu, hv
+  static constexpr int n_prim = 3;  // h, u, v: what the scheme reconstructs (h through w = h + b)
+  enum Cons { H = 0, HU = 1, HV = 2 };
+  static constexpr const char* name = "dry";
+
+  struct Parameters {
+    double gravity = 9.81;                // g [m/s²]
+    double basal_friction_angle = 0.0;    // delta [rad]
+    double earth_pressure_coefficient = 1.0;  // K (paper Appendix B: K = 1); only 1 is implemented
+  };
+  Parameters param;
+  double tan_delta = 0.0;
+
+  DryModel() = default;
+  explicit DryModel(Parameters p) : param(p), tan_delta(std::tan(p.basal_friction_angle)) {}
+
+  // Depth of a conserved state.
+  static double depth(const double* U) { return U[H]; }
+  // Momentum components of a conserved state and their coefficient: q = mass_density * h * u.
+  static constexpr int momentum_x = HU, momentum_y = HV;
+  // Mass per unit area of the momentum equations (h for the dry model: densities cancel).
+  static double inertial_mass(const double* U) { return U[H]; }
+  static double inertial_mass_prim(const double* P) { return P[0]; }
+
+  // primitive (h, u, v) -> conserved
+  static void conserved(const double* P, double* U) {
+    U[H] = P[0];
+    U[HU] = P[0] * P[1];
+    U[HV] = P[0] * P[2];
+  }
+  // conserved -> primitive with the given velocities (the scheme desingularises them)
+  static void primitive(const double* U, double u, double v, double* P) {
+    P[0] = U[H];
+    P[1] = u;
+    P[2] = v;
+  }
+
+  // Hydrostatic normal stress of the momentum flux, per unit "inertial mass" units: g cos h²/2.
+  double pressure(const double* P, double cos_zeta) const { return 0.5 * param.gravity * cos_zeta * P[0] * P[0]; }
+  // Weight per unit area normal to the bed, the coefficient of -grad b: g cos(zeta) h.
+  double weight(const double* P, double cos_zeta) const { return param.gravity * cos_zeta * P[0]; }
+  // Gravity wave speed sqrt(g cos(zeta) h): the eigenvalues are u_n and u_n ± c.
+  double celerity(const double* P, double cos_zeta) const { return std::sqrt(param.gravity * cos_zeta * P[0]); }
+
+  // Physical flux normal to (nx, ny).
+  void flux(const double* P, double nx, double ny, double cos_zeta, double* F) const {
+    const double un = P[1] * nx + P[2] * ny;
+    const double p = pressure(P, cos_zeta);
+    F[H] = P[0] * un;
+    F[HU] = P[0] * P[1] * un + p * nx;
+    F[HV] = P[0] * P[2] * un + p * ny;
+  }
+
+  // Explicit source except the bed term: gravity along the slope.
+  void explicit_source(const double* U, const SlopeGeometry& s, double* S) const {
+    S[H] = 0.0;
+    S[HU] = param.gravity * s.sin_zeta * U[H];
+    S[HV] = 0.0;
+  }
+
+  // Implicit part over dt: Coulomb friction as a projection. With the tentative momentum q* and
+  // the impulse P = dt tan(delta) N: q = 0 if |q*| <= P, else q* (1 - P/|q*|).
+  void implicit_step(double* U, double u, const SlopeGeometry& s, double dt) const {
+    const double h = U[H];
+    if (h <= 0.0) {
+      U[HU] = U[HV] = 0.0;
+      return;
+    }
+    const double normal = std::fmax(0.0, h * (param.gravity * s.cos_zeta + s.kappa * u * u));
+    coulomb_projection(U[HU], U[HV], dt * tan_delta * normal);
+  }
+
+  static void coulomb_projection(double& qx, double& qy, double impulse) {
+    const double q = std::sqrt(qx * qx + qy * qy);
+    if (q <= impulse) {
+      qx = qy = 0.0;
+    } else {
+      const double f = 1.0 - impulse / q;
+      qx *= f;
+      qy *= f;
+    }
+  }
+};
+
+}  // namespace granfv

@@ -1,0 +1,23 @@
+#include "scheme/options.hpp"
+
+namespace granfv {
+
+const char* to_string(Limiter l) {
+  switch (l) {
+    case Limiter::minmod: return "minmod";
+    case Limiter::barth_jespersen: return "barth_jespersen";
+    case Limiter::none: return "none";
+  }
+  return "?";
+}
+
+const char* to_string(TimeIntegrator t) {
+  switch (t) {
+    case TimeIntegrator::euler: return "euler";
+    case TimeIntegrator::ssp_rk2: return "ssp_rk2";
+    case TimeIntegrator::ssp_rk3: return "ssp_rk3";
+  }
+  return "?";
+}
+
+}  // namespace granfv

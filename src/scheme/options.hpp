@@ -1,0 +1,25 @@
+// Options of the central-upwind scheme (SPEC §4). Every one is a scene key under [numerics].
+#pragma once
+#include <string>
+
+namespace granfv {
+
+enum class Limiter { minmod, barth_jespersen, none };
+enum class TimeIntegrator { euler, ssp_rk2, ssp_rk3 };
+
+struct SchemeOptions {
+  int order = 2;                       // 1: piecewise constant; 2: piecewise linear, limited
+  Limiter limiter = Limiter::minmod;
+  TimeIntegrator time_integrator = TimeIntegrator::ssp_rk2;
+  int edge_gauss_points = 1;           // 1 (midpoint) or 2 (Gauss–Legendre) per edge
+  double cfl = 0.45;                   // dt = cfl * min(inradius / local speed)
+  double desingularisation_depth = 1e-5;  // [m] u = sqrt(2) h q / sqrt(h^4 + max(h^4, eps^4))
+  bool draining = true;                // limit outflow to the cell's content (Bollermann et al. 2013)
+  bool wet_dry_reconstruction = true;  // flat surface in partially flooded cells (Liu et al. 2018)
+  bool rest_preserving = true;         // no numerical diffusion between cells exactly at rest
+};
+
+const char* to_string(Limiter l);
+const char* to_string(TimeIntegrator t);
+
+}  // namespace granfv

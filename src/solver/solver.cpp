@@ -1,0 +1,493 @@
+#include "solver/solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "models/dry.hpp"
+#include "scheme/central_upwind.hpp"
+#include "scheme/limiter.hpp"
+#include "scheme/wet_dry.hpp"
+
+namespace granfv {
+
+double PhaseTimes::total() const {
+  double t = 0;
+  for (double s : seconds) t += s;
+  return t;
+}
+
+namespace {
+
+class PhaseClock {
+ public:
+  explicit PhaseClock(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseClock() { sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  double& sink_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+template <int NC>
+inline void load(const double* U, int c, int n, double* local) {
+  for (int v = 0; v < NC; ++v) local[v] = U[static_cast<std::size_t>(v) * n + c];
+}
+
+}  // namespace
+
+template <class Model>
+Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& model, const SchemeOptions& options,
+                      std::vector<BoundaryCondition> conditions)
+    : mesh_(mesh), chute_(chute), model_(model), options_(options), conditions_(std::move(conditions)) {
+  if (conditions_.size() != mesh_.boundary_names.size())
+    throw std::invalid_argument("Solver: one boundary condition per mesh boundary name expected");
+  ngp_ = options_.edge_gauss_points;
+  if (ngp_ == 1) {
+    gauss_t_ = {0.5, 0.0}, gauss_w_ = {1.0, 0.0};
+  } else if (ngp_ == 2) {
+    const double d = 0.5 / std::sqrt(3.0);
+    gauss_t_ = {0.5 - d, 0.5 + d}, gauss_w_ = {0.5, 0.5};
+  } else {
+    throw std::invalid_argument("Solver: edge_gauss_points must be 1 or 2");
+  }
+  eps4_ = std::pow(options_.desingularisation_depth, 4);
+  const int n = mesh_.n_cells;
+  slope_.resize(n);
+  sorted_bed_.resize(n);
+  for (int c = 0; c < n; ++c) {
+    slope_[c] = chute_.local(mesh_.centroid_x[c]);
+    std::array<double, 3> b;
+    for (int i = 0; i < 3; ++i) b[i] = mesh_.node_b[mesh_.cell_nodes[c][i]];
+    std::sort(b.begin(), b.end());
+    sorted_bed_[c] = b;
+  }
+  gp_cos_.resize(static_cast<std::size_t>(mesh_.n_edges) * ngp_);
+  for (int e = 0; e < mesh_.n_edges; ++e) {
+    const int a = mesh_.edge_nodes[e][0], b = mesh_.edge_nodes[e][1];
+    for (int g = 0; g < ngp_; ++g) {
+      const double x = mesh_.node_x[a] + gauss_t_[g] * (mesh_.node_x[b] - mesh_.node_x[a]);
+      gp_cos_[e * ngp_ + g] = std::cos(chute_.zeta(x));
+    }
+  }
+  U_.assign(static_cast<std::size_t>(NC) * n, 0.0);
+  U0_ = U_;
+  P_.assign(static_cast<std::size_t>(NP) * n, 0.0);
+  wstar_.assign(n, 0.0);
+  partial_.assign(n, 0);
+  pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * ngp_ * NP, 0.0);
+  bed_source_.assign(2 * static_cast<std::size_t>(n), 0.0);
+  flux_.assign(static_cast<std::size_t>(mesh_.n_edges) * NC, 0.0);
+  drain_.assign(n, 1.0);
+  for (int e = 0; e < mesh_.n_edges; ++e)
+    if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
+}
+
+template <class Model>
+double Solver<Model>::stage_outflow(double dt) const {
+  double out = 0.0;
+  for (int e : boundary_edges_) {
+    const double H = flux_[static_cast<std::size_t>(e) * NC];
+    const double f = options_.draining && H > 0.0 ? drain_[mesh_.edge_cells[e][0]] : 1.0;
+    out += dt * mesh_.edge_length[e] * f * H;
+  }
+  return out;
+}
+
+template <class Model>
+void Solver<Model>::set_primitive(int c, const double* P) {
+  double U[NC];
+  model_.conserved(P, U);
+  for (int v = 0; v < NC; ++v) cons(v)[c] = U[v];
+}
+
+template <class Model>
+typename Solver<Model>::Velocity Solver<Model>::velocity(const double* U, int c) const {
+  // Desingularised velocity (Kurganov & Petrova 2007, eq. 2.17): u = sqrt(2) h q / sqrt(h^4 +
+  // max(h^4, eps^4)), written for q = M u with the inertial mass M (h dry, rho h mixture).
+  double local[NC];
+  load<NC>(U, c, mesh_.n_cells, local);
+  const double h = model_.depth(local), M = model_.inertial_mass(local);
+  if (!(h > 0.0) || !(M > 0.0)) return {0.0, 0.0};
+  const double qx = local[Model::momentum_x], qy = local[Model::momentum_y];
+  const double h4 = h * h * h * h;
+  if (h4 >= eps4_) return {qx / M, qy / M};
+  const double f = std::sqrt(2.0) * h * (h / M) / std::sqrt(h4 + eps4_);
+  return {qx * f, qy * f};
+}
+
+template <class Model>
+double Solver<Model>::depth(int c) const {
+  double local[NC];
+  load<NC>(U_.data(), c, mesh_.n_cells, local);
+  return model_.depth(local);
+}
+
+template <class Model>
+void Solver<Model>::primitive(int c, double* P) const {
+  double local[NC];
+  load<NC>(U_.data(), c, mesh_.n_cells, local);
+  const auto vel = velocity(U_.data(), c);
+  model_.primitive(local, vel.u, vel.v, P);
+}
+
+template <class Model>
+void Solver<Model>::compute_primitives(const double* U) {
+  const int n = mesh_.n_cells;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n; ++c) {
+    double local[NC], P[NP];
+    load<NC>(U, c, n, local);
+    const auto vel = velocity(U, c);
+    model_.primitive(local, vel.u, vel.v, P);
+    if (!(P[0] > 0.0)) {
+      for (int v = 0; v < NP; ++v) P[v] = 0.0;
+    }
+    for (int v = 0; v < NP; ++v) P_[static_cast<std::size_t>(v) * n + c] = P[v];
+    const auto& b = sorted_bed_[c];
+    const double h = P[0];
+    if (options_.wet_dry_reconstruction && h < b[2] - mesh_.cell_bed[c]) {
+      wstar_[c] = h > 0.0 ? flat_level(h, b[0], b[1], b[2]) : mesh_.cell_bed[c];
+      partial_[c] = 1;
+    } else {
+      wstar_[c] = mesh_.cell_bed[c] + h;
+      partial_[c] = 0;
+    }
+  }
+}
+
+template <class Model>
+void Solver<Model>::ghost(const double* P, int e, double* G) const {
+  // Ghost state at a boundary edge point: walls reflect the normal velocity, outflow copies,
+  // inflow prescribes.
+  const auto& bc = conditions_[mesh_.edge_boundary[e]];
+  for (int v = 0; v < NP; ++v) G[v] = P[v];
+  if (bc.kind == BoundaryKind::wall) {
+    const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
+    const double un = P[1] * nx + P[2] * ny;
+    G[1] = P[1] - 2 * un * nx;
+    G[2] = P[2] - 2 * un * ny;
+  } else if (bc.kind == BoundaryKind::inflow) {
+    for (int v = 0; v < NP; ++v) G[v] = bc.inflow[v];
+  }
+}
+
+template <class Model>
+void Solver<Model>::reconstruct() {
+  const int n = mesh_.n_cells;
+  const int ngp = ngp_;
+  const bool second = options_.order >= 2;
+  const Limiter limiter = options_.limiter;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n; ++c) {
+    const auto& nodes = mesh_.cell_nodes[c];
+    const double cx = mesh_.centroid_x[c], cy = mesh_.centroid_y[c];
+    double P[NP];
+    for (int v = 0; v < NP; ++v) P[v] = P_[static_cast<std::size_t>(v) * n + c];
+    const double h = P[0];
+    // vertex offsets and beds
+    double vx[3], vy[3], vb[3];
+    for (int i = 0; i < 3; ++i) {
+      vx[i] = mesh_.node_x[nodes[i]] - cx;
+      vy[i] = mesh_.node_y[nodes[i]] - cy;
+      vb[i] = mesh_.node_b[nodes[i]];
+    }
+    // edge points, in the cell's local orientation: edge i from vertex i to i+1, parameter s
+    int edge_id[3], side[3];
+    double s_of[3][2];
+    double px[6], py[6];
+    for (int i = 0; i < 3; ++i) {
+      edge_id[i] = mesh_.cell_edges[c][i];
+      side[i] = mesh_.edge_cells[edge_id[i]][0] == c ? 0 : 1;
+      for (int g = 0; g < ngp; ++g) {
+        const double s = side[i] == 0 ? gauss_t_[g] : 1.0 - gauss_t_[g];
+        s_of[i][g] = s;
+        const int j = (i + 1) % 3;
+        px[i * ngp + g] = (1 - s) * vx[i] + s * vx[j];
+        py[i * ngp + g] = (1 - s) * vy[i] + s * vy[j];
+      }
+    }
+    // vertex values of h and the gradients of the other primitives
+    double hv[3] = {h, h, h};
+    double grad[NP][2] = {};
+    double gw[2] = {0.0, 0.0};  // reconstructed surface gradient, for the bed source
+    const bool wet = h > 0.0;
+    const bool partial = partial_[c] != 0;
+    if (wet && second && !partial) {
+      double dx[3], dy[3], dw[3];
+      double dq[NP][3];
+      for (int k = 0; k < 3; ++k) {
+        const int nb = mesh_.cell_neighbors[c][k];
+        if (nb >= 0) {
+          dx[k] = mesh_.centroid_x[nb] - cx;
+          dy[k] = mesh_.centroid_y[nb] - cy;
+          dw[k] = wstar_[nb] - wstar_[c];
+          const bool nb_wet = P_[nb] > 0.0;
+          for (int v = 1; v < NP; ++v) dq[v][k] = nb_wet ? P_[static_cast<std::size_t>(v) * n + nb] - P[v] : 0.0;
+        } else {  // ghost: the centroid mirrored across the edge, the state by the boundary kind
+          const int e = edge_id[k];
+          const double sign = side[k] == 0 ? 1.0 : -1.0;
+          const double nx = sign * mesh_.edge_nx[e], ny = sign * mesh_.edge_ny[e];
+          const double d = 0.5 * ((vx[k] + vx[(k + 1) % 3]) * nx + (vy[k] + vy[(k + 1) % 3]) * ny);
+          dx[k] = 2 * d * nx;
+          dy[k] = 2 * d * ny;
+          double G[NP];
+          ghost(P, e, G);
+          dw[k] = G[0] - h;
+          for (int v = 1; v < NP; ++v) dq[v][k] = G[v] - P[v];
+        }
+      }
+      double g0x, g0y;
+      if (ngp == 1)
+        limited_gradient<3>(limiter, dx, dy, dw, px, py, g0x, g0y);
+      else
+        limited_gradient<6>(limiter, dx, dy, dw, px, py, g0x, g0y);
+      // depths at the vertices; where the surface would fall below the bed, move the plane so the
+      // vertex depths stay >= 0 with the same mean (positivity, Bryson et al. 2011 sect. 2.2)
+      double positive_sum = 0.0;
+      bool negative = false;
+      for (int i = 0; i < 3; ++i) {
+        hv[i] = wstar_[c] + g0x * vx[i] + g0y * vy[i] - vb[i];
+        if (hv[i] < 0.0) negative = true;
+        else positive_sum += hv[i];
+      }
+      if (negative) {
+        const double scale = 3.0 * h / positive_sum;
+        for (int i = 0; i < 3; ++i) hv[i] = hv[i] < 0.0 ? 0.0 : hv[i] * scale;
+        // the surface gradient of the corrected plane: grad b + grad h, from barycentric gradients
+        const double inv2a = 0.5 / mesh_.area[c];
+        double ghx = 0, ghy = 0;
+        for (int i = 0; i < 3; ++i) {
+          const int j = (i + 1) % 3, k = (i + 2) % 3;
+          ghx += hv[i] * (vy[j] - vy[k]) * inv2a;
+          ghy += hv[i] * (vx[k] - vx[j]) * inv2a;
+        }
+        gw[0] = mesh_.cell_bed_gradient[c][0] + ghx;
+        gw[1] = mesh_.cell_bed_gradient[c][1] + ghy;
+      } else {
+        gw[0] = g0x, gw[1] = g0y;
+      }
+      for (int v = 1; v < NP; ++v) {
+        double d[3] = {dq[v][0], dq[v][1], dq[v][2]};
+        if (ngp == 1)
+          limited_gradient<3>(limiter, dx, dy, d, px, py, grad[v][0], grad[v][1]);
+        else
+          limited_gradient<6>(limiter, dx, dy, d, px, py, grad[v][0], grad[v][1]);
+      }
+    }
+    // values at the edge points, and the well-balanced bed source
+    //   -weight grad b = -weight grad w + grad(pressure)   (SPEC §4), cell average:
+    //   (1/|T|) sum_edges l sum_g w_g p(U_g) n  -  weight(U_c) grad w_c
+    double sbx = 0.0, sby = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const int e = edge_id[i], j = (i + 1) % 3;
+      const double sign = side[i] == 0 ? 1.0 : -1.0;
+      const double nx = sign * mesh_.edge_nx[e], ny = sign * mesh_.edge_ny[e];
+      double pressure_sum = 0.0;
+      for (int g = 0; g < ngp; ++g) {
+        const double s = s_of[i][g];
+        double Q[NP];
+        if (!wet) {
+          for (int v = 0; v < NP; ++v) Q[v] = 0.0;
+        } else {
+          if (partial) {  // flat surface at the cell's rest level
+            Q[0] = std::max(0.0, wstar_[c] - ((1 - s) * vb[i] + s * vb[j]));
+          } else {
+            Q[0] = (1 - s) * hv[i] + s * hv[j];
+          }
+          for (int v = 1; v < NP; ++v) Q[v] = P[v] + grad[v][0] * px[i * ngp + g] + grad[v][1] * py[i * ngp + g];
+          if (!(Q[0] > 0.0)) {
+            for (int v = 0; v < NP; ++v) Q[v] = 0.0;
+          }
+        }
+        double* out = &pts_[((static_cast<std::size_t>(e) * 2 + side[i]) * ngp + g) * NP];
+        for (int v = 0; v < NP; ++v) out[v] = Q[v];
+        pressure_sum += gauss_w_[g] * model_.pressure(Q, gp_cos_[e * ngp + g]);
+      }
+      sbx += mesh_.edge_length[e] * pressure_sum * nx;
+      sby += mesh_.edge_length[e] * pressure_sum * ny;
+    }
+    const double weight = wet ? model_.weight(P, slope_[c].cos_zeta) : 0.0;
+    bed_source_[2 * c] = sbx / mesh_.area[c] - weight * gw[0];
+    bed_source_[2 * c + 1] = sby / mesh_.area[c] - weight * gw[1];
+  }
+}
+
+template <class Model>
+double Solver<Model>::compute_fluxes() {
+  const int ne = mesh_.n_edges;
+  const int ngp = ngp_;
+  double dt = INFINITY;
+#pragma omp parallel for schedule(static) reduction(min : dt)
+  for (int e = 0; e < ne; ++e) {
+    const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
+    const bool boundary = mesh_.edge_cells[e][1] < 0;
+    double H[NC] = {};
+    double speed = 0.0;
+    for (int g = 0; g < ngp; ++g) {
+      const double* PL = &pts_[((static_cast<std::size_t>(e) * 2) * ngp + g) * NP];
+      double G[NP];
+      const double* PR = &pts_[((static_cast<std::size_t>(e) * 2 + 1) * ngp + g) * NP];
+      if (boundary) {
+        ghost(PL, e, G);
+        PR = G;
+      }
+      double Hg[NC];
+      speed = std::max(speed, central_upwind_flux(model_, PL, PR, nx, ny, gp_cos_[e * ngp + g], options_.rest_preserving, Hg));
+      for (int v = 0; v < NC; ++v) H[v] += gauss_w_[g] * Hg[v];
+    }
+    for (int v = 0; v < NC; ++v) flux_[static_cast<std::size_t>(e) * NC + v] = H[v];
+    if (speed > 0.0) {
+      const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
+      const double radius = r >= 0 ? std::min(mesh_.inradius[l], mesh_.inradius[r]) : mesh_.inradius[l];
+      dt = std::min(dt, options_.cfl * radius / speed);
+    }
+  }
+  return dt;
+}
+
+template <class Model>
+void Solver<Model>::compute_drain_factors(const double* U, double dt) {
+  // Draining time step (Bollermann, Chen, Kurganov & Noelle 2013): a cell never sends out more of
+  // the first conserved quantity (h or m) than it holds; its outgoing fluxes are scaled by
+  // min(1, content / (dt * outflow)).
+  const int n = mesh_.n_cells;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n; ++c) {
+    double out = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const int e = mesh_.cell_edges[c][i];
+      const double sign = mesh_.edge_cells[e][0] == c ? 1.0 : -1.0;
+      out += mesh_.edge_length[e] * std::max(0.0, sign * flux_[static_cast<std::size_t>(e) * NC]);
+    }
+    const double content = U[c] * mesh_.area[c];
+    drain_[c] = (out * dt > content) ? content / (out * dt) : 1.0;
+  }
+}
+
+template <class Model>
+void Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
+  const int n = mesh_.n_cells;
+  const bool draining = options_.draining;
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(|| : bad)
+  for (int c = 0; c < n; ++c) {
+    double acc[NC] = {};
+    for (int i = 0; i < 3; ++i) {
+      const int e = mesh_.cell_edges[c][i];
+      const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
+      const double* H = &flux_[static_cast<std::size_t>(e) * NC];
+      double f = mesh_.edge_length[e];
+      if (draining) {
+        const int donor = H[0] > 0.0 ? l : r;
+        if (donor >= 0) f *= drain_[donor];
+      }
+      if (l != c) f = -f;
+      for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
+    }
+    double Ue[NC], S[NC];
+    load<NC>(Ustage, c, n, Ue);
+    model_.explicit_source(Ue, slope_[c], S);
+    const double inv_area = 1.0 / mesh_.area[c];
+    for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * inv_area);
+    Ue[Model::momentum_x] += dt * bed_source_[2 * c];
+    Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
+    // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
+    if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
+    // implicit part: friction, drag (models)
+    {
+      const double h = model_.depth(Ue), M = model_.inertial_mass(Ue);
+      double u = 0.0;
+      if (h > 0.0 && M > 0.0) {
+        const double h4 = h * h * h * h;
+        const double f = h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / std::sqrt(h4 + eps4_);
+        const double qx = Ue[Model::momentum_x] * f, qy = Ue[Model::momentum_y] * f;
+        u = qx;
+        if (h4 < eps4_) {  // thin layer: momentum from the desingularised velocity
+          Ue[Model::momentum_x] = M * qx;
+          Ue[Model::momentum_y] = M * qy;
+        }
+        (void)qy;
+      }
+      model_.implicit_step(Ue, u, slope_[c], dt);
+    }
+    for (int v = 0; v < NC; ++v) {
+      const double value = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+      Uout[static_cast<std::size_t>(v) * n + c] = value;
+      if (!std::isfinite(value)) bad = true;
+    }
+    if (Uout[c] < 0.0) bad = true;
+  }
+  if (bad) {
+    for (int c = 0; c < n; ++c) {
+      bool cell_bad = Uout[c] < 0.0;
+      for (int v = 0; v < NC; ++v) cell_bad = cell_bad || !std::isfinite(Uout[static_cast<std::size_t>(v) * n + c]);
+      if (cell_bad) {
+        std::ostringstream s;
+        s << "state (";
+        for (int v = 0; v < NC; ++v) s << (v ? ", " : "") << Uout[static_cast<std::size_t>(v) * n + c];
+        s << ") is " << (Uout[c] < 0.0 ? "negative in depth" : "not finite");
+        fail(c, s.str());
+      }
+    }
+  }
+}
+
+template <class Model>
+void Solver<Model>::fail(int c, const std::string& what) {
+  std::ostringstream s;
+  s << "step " << steps + 1 << " at t = " << time << " s: cell " << c << " at (x, y) = (" << mesh_.centroid_x[c] << ", "
+    << mesh_.centroid_y[c] << "): " << what << "; state restored to the last good step";
+  U_ = U0_;
+  throw RunFailure(s.str());
+}
+
+template <class Model>
+double Solver<Model>::step(double dt_max) {
+  U0_ = U_;
+  const int stages = options_.time_integrator == TimeIntegrator::euler ? 1
+                     : options_.time_integrator == TimeIntegrator::ssp_rk2 ? 2
+                                                                           : 3;
+  // SSP Runge–Kutta (Gottlieb, Shu & Tadmor 2001) as convex combinations of Euler steps E:
+  //   RK2: U1 = E(U0), U = (U0 + E(U1))/2;  RK3: U1 = E(U0), U2 = 3/4 U0 + 1/4 E(U1), U = 1/3 U0 + 2/3 E(U2)
+  static constexpr double a_rk2[2] = {0.0, 0.5};
+  static constexpr double a_rk3[3] = {0.0, 0.75, 1.0 / 3.0};
+  // weight of each stage's Euler increment in the final state (for the boundary outflow)
+  static constexpr double w_rk2[2] = {0.5, 0.5};
+  static constexpr double w_rk3[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
+  double outflow = 0.0;
+  double dt = 0.0;
+  for (int stage = 0; stage < stages; ++stage) {
+    { PhaseClock clock(times.seconds[0]); compute_primitives(U_.data()); }
+    { PhaseClock clock(times.seconds[1]); reconstruct(); }
+    double dt_cfl;
+    { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(); }
+    if (stage == 0) {
+      dt = std::min(dt_cfl, dt_max);
+      if (!(dt > 0.0) || !std::isfinite(dt)) {
+        std::ostringstream s;
+        s << "step " << steps + 1 << " at t = " << time << " s: time step " << dt << " s is not positive";
+        throw RunFailure(s.str());
+      }
+    }
+    {
+      PhaseClock clock(times.seconds[3]);
+      if (options_.draining) compute_drain_factors(U_.data(), dt);
+      const double a0 = stages == 1 ? 0.0 : stages == 2 ? a_rk2[stage] : a_rk3[stage];
+      outflow += (stages == 1 ? 1.0 : stages == 2 ? w_rk2[stage] : w_rk3[stage]) * stage_outflow(dt);
+      update(U_.data(), U0_.data(), a0, dt, U_.data());
+    }
+  }
+  boundary_outflow += outflow;
+  time += dt;
+  ++steps;
+  cell_steps += mesh_.n_cells;
+  return dt;
+}
+
+template class Solver<DryModel>;
+
+}  // namespace granfv

@@ -1,0 +1,98 @@
+// The semi-discrete central-upwind finite-volume solver on triangles, one class for every model
+// (ARCHITECTURE.md: "one solver, templated on the model"). A step is a fixed sequence of named,
+// timed phases: primitives, reconstruct, flux, update (sources, friction, SSP combination).
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "chute/profile.hpp"
+#include "mesh/mesh.hpp"
+#include "scheme/options.hpp"
+
+namespace granfv {
+
+enum class BoundaryKind { wall, outflow, inflow };
+
+struct BoundaryCondition {
+  BoundaryKind kind = BoundaryKind::wall;
+  std::array<double, 8> inflow{};  // primitive state (h, u, v, model extras) for inflow
+};
+
+struct PhaseTimes {
+  static constexpr int n = 4;
+  static constexpr const char* names[n] = {"primitives", "reconstruct", "flux", "update"};
+  std::array<double, n> seconds{};
+  double total() const;
+};
+
+template <class Model>
+class Solver {
+ public:
+  static constexpr int NC = Model::n_cons;
+  static constexpr int NP = Model::n_prim;
+
+  // conditions: one per mesh boundary name (mesh.boundary_names order).
+  Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& model, const SchemeOptions& options,
+         std::vector<BoundaryCondition> conditions);
+
+  const Mesh& mesh() const { return mesh_; }
+  const Model& model() const { return model_; }
+  const SchemeOptions& options() const { return options_; }
+  const SlopeGeometry& slope(int c) const { return slope_[c]; }
+  int n_cells() const { return mesh_.n_cells; }
+
+  // Conserved state, structure of arrays: cons(v)[cell].
+  double* cons(int v) { return U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells; }
+  const double* cons(int v) const { return U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells; }
+  void set_primitive(int c, const double* P);
+  // Primitive state of a cell with desingularised velocities.
+  void primitive(int c, double* P) const;
+  double depth(int c) const;
+
+  // One time step of at most dt_max; returns the step taken. Throws RunFailure (with the state
+  // restored to the start of the step) on NaN, negative depth or a non-positive step.
+  double step(double dt_max);
+
+  double time = 0.0;
+  long steps = 0;
+  double boundary_outflow = 0.0;  // total of the first conserved quantity that left through the boundary
+  long cell_steps = 0;
+  PhaseTimes times;
+
+ private:
+  struct Velocity { double u, v; };
+  Velocity velocity(const double* U, int c) const;
+  void compute_primitives(const double* U);
+  void reconstruct();
+  double compute_fluxes();
+  void compute_drain_factors(const double* U, double dt);
+  void update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
+  void ghost(const double* P, int e, double* G) const;
+  [[noreturn]] void fail(int c, const std::string& what);
+
+  const Mesh& mesh_;
+  ChuteProfile chute_;
+  Model model_;
+  SchemeOptions options_;
+  std::vector<BoundaryCondition> conditions_;
+  int ngp_;
+  std::array<double, 2> gauss_t_{}, gauss_w_{};
+  double eps4_;
+
+  std::vector<SlopeGeometry> slope_;          // per cell at the centroid
+  std::vector<double> gp_cos_;                // per edge and Gauss point: cos zeta
+  std::vector<std::array<double, 3>> sorted_bed_;  // per cell: vertex beds sorted
+  std::vector<double> U_, U0_;                // conserved states
+  std::vector<double> P_;                     // primitives per cell, SoA: P_[v * n + c]
+  std::vector<double> wstar_;                 // surface used for gradients (flat level where partially flooded)
+  std::vector<unsigned char> partial_;        // 1: partially flooded cell
+  std::vector<double> pts_;                   // reconstructed primitives at edge points: ((e*2+side)*ngp+g)*NP+v
+  std::vector<double> bed_source_;            // per cell: x, y (well-balanced -weight grad b)
+  std::vector<double> flux_;                  // per edge: NC components (per unit length)
+  std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
+  std::vector<int> boundary_edges_;
+  double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
+};
+
+}  // namespace granfv

@@ -1,0 +1,119 @@
+// Properties of the dry model and the central-upwind flux over random states and normals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "models/dry.hpp"
+#include "scheme/central_upwind.hpp"
+
+using namespace granfv;
+
+namespace {
+struct RandomStates {
+  std::mt19937 rng{12345};
+  std::uniform_real_distribution<double> depth{0.0, 0.5}, speed{-3.0, 3.0}, angle{0.0, 2 * M_PI};
+  void prim(double* P) { P[0] = depth(rng), P[1] = speed(rng), P[2] = speed(rng); }
+  std::pair<double, double> normal() { const double a = angle(rng); return {std::cos(a), std::sin(a)}; }
+};
+}  // namespace
+
+TEST(DryModel, CentralUpwindIsConsistentWithThePhysicalFlux) {
+  DryModel model;
+  RandomStates r;
+  for (int k = 0; k < 1000; ++k) {
+    double P[3], H[3], F[3];
+    r.prim(P);
+    const auto [nx, ny] = r.normal();
+    central_upwind_flux(model, P, P, nx, ny, 0.8, true, H);
+    model.flux(P, nx, ny, 0.8, F);
+    for (int v = 0; v < 3; ++v) EXPECT_NEAR(H[v], F[v], 1e-13 * (1 + std::abs(F[v])));
+  }
+}
+
+TEST(DryModel, CentralUpwindIsConservative) {
+  // the flux from L into R through n is minus the flux from R into L through -n
+  DryModel model;
+  RandomStates r;
+  for (int k = 0; k < 1000; ++k) {
+    double PL[3], PR[3], H1[3], H2[3];
+    r.prim(PL), r.prim(PR);
+    const auto [nx, ny] = r.normal();
+    central_upwind_flux(model, PL, PR, nx, ny, 0.7, true, H1);
+    central_upwind_flux(model, PR, PL, -nx, -ny, 0.7, true, H2);
+    for (int v = 0; v < 3; ++v) EXPECT_NEAR(H1[v], -H2[v], 1e-13 * (1 + std::abs(H1[v])));
+  }
+}
+
+TEST(DryModel, FluxIsRotationallyInvariant) {
+  // F(U)·n equals the rotation back of the x-flux of the rotated state
+  DryModel model;
+  RandomStates r;
+  for (int k = 0; k < 200; ++k) {
+    double P[3], F[3], Pr[3], Fr[3];
+    r.prim(P);
+    const auto [nx, ny] = r.normal();
+    model.flux(P, nx, ny, 1.0, F);
+    Pr[0] = P[0], Pr[1] = P[1] * nx + P[2] * ny, Pr[2] = -P[1] * ny + P[2] * nx;
+    model.flux(Pr, 1.0, 0.0, 1.0, Fr);
+    EXPECT_NEAR(F[0], Fr[0], 1e-13);
+    EXPECT_NEAR(F[1], Fr[1] * nx - Fr[2] * ny, 1e-12);
+    EXPECT_NEAR(F[2], Fr[1] * ny + Fr[2] * nx, 1e-12);
+  }
+}
+
+TEST(DryModel, LocalSpeedBoundsTheEigenvalues) {
+  DryModel model;
+  RandomStates r;
+  for (int k = 0; k < 1000; ++k) {
+    double PL[3], PR[3], H[3];
+    r.prim(PL), r.prim(PR);
+    const auto [nx, ny] = r.normal();
+    const double a = central_upwind_flux(model, PL, PR, nx, ny, 0.9, true, H);
+    for (const double* P : {PL, PR}) {
+      const double un = P[1] * nx + P[2] * ny, c = std::sqrt(9.81 * 0.9 * P[0]);
+      EXPECT_GE(a + 1e-14, std::abs(un) + (std::abs(un + c) > std::abs(un - c) ? c : -c));
+      EXPECT_GE(a + 1e-14, std::max(std::abs(un + c), std::abs(un - c)));
+    }
+  }
+}
+
+TEST(DryModel, RoundTripAndDryState) {
+  DryModel model;
+  const double P[3] = {0.2, 1.5, -0.5};
+  double U[3];
+  model.conserved(P, U);
+  EXPECT_DOUBLE_EQ(U[1] / U[0], 1.5);
+  EXPECT_DOUBLE_EQ(U[2] / U[0], -0.5);
+  const double dry[3] = {0, 0, 0};
+  double H[3];
+  EXPECT_EQ(central_upwind_flux(model, dry, dry, 1, 0, 1, true, H), 0.0);
+  for (double h : H) EXPECT_EQ(h, 0.0);
+}
+
+TEST(DryModel, CoulombProjectionNeverReversesOrStartsMotion) {
+  DryModel::Parameters p;
+  p.basal_friction_angle = 30 * M_PI / 180;
+  DryModel model(p);
+  const SlopeGeometry flat{0.0, 1.0, 0.0};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> q(-1, 1), dt(0, 0.2);
+  for (int k = 0; k < 1000; ++k) {
+    double U[3] = {0.1, q(rng), q(rng)};
+    const double qx = U[1], qy = U[2], step = dt(rng);
+    model.implicit_step(U, qx / 0.1, flat, step);
+    const double impulse = step * std::tan(p.basal_friction_angle) * 0.1 * 9.81;
+    const double before = std::hypot(qx, qy), after = std::hypot(U[1], U[2]);
+    if (before <= impulse) {
+      EXPECT_EQ(U[1], 0.0);
+      EXPECT_EQ(U[2], 0.0);
+    } else {
+      EXPECT_NEAR(after, before - impulse, 1e-14);
+      EXPECT_GE(U[1] * qx + U[2] * qy, 0.0);  // same direction
+    }
+  }
+  // lift-off: where g cos zeta + kappa u^2 < 0 there is no normal stress and no friction
+  double U[3] = {0.1, 0.5, 0.0};
+  model.implicit_step(U, 5.0, SlopeGeometry{0.0, 1.0, -1.0}, 0.1);
+  EXPECT_EQ(U[1], 0.5);
+}

@@ -1,0 +1,106 @@
+// Scene files: the shipped scenes parse; bad ones name the file, the key and the problem.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.hpp"
+#include "io/scene.hpp"
+#include "test_support.hpp"
+
+using namespace granfv;
+
+namespace {
+std::string write_scene(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "granfv_scene_tests";
+  std::filesystem::create_directories(dir);
+  const auto geo = dir / "box.geo";
+  std::ofstream(geo) << "Point(1) = {0,0,0,0.1}; Point(2) = {1,0,0,0.1}; Point(3) = {1,1,0,0.1}; Point(4) = {0,1,0,0.1};\n"
+                        "Line(1) = {1,2}; Line(2) = {2,3}; Line(3) = {3,4}; Line(4) = {4,1};\n"
+                        "Curve Loop(1) = {1,2,3,4}; Plane Surface(1) = {1};\n"
+                        "Physical Curve(\"wall\") = {1,2,3,4}; Physical Surface(\"d\") = {1};\n";
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+const std::string good = R"(
+[mesh]
+file = "box.geo"
+[model]
+kind = "dry"
+basal_friction_angle = 20.0
+[initial]
+kind = "uniform"
+depth = 0.1
+[time]
+end = 0.1
+)";
+
+std::string error_of(const std::string& text) {
+  const std::string path = write_scene("bad.toml", text);
+  try {
+    read_scene(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Scene, ShippedScenesParse) {
+  for (const char* s : {"scenes/chute_dam_dry.toml", "scenes/chute_wedge_dry.toml"}) {
+    const Scene sc = read_scene(test::source_path(s));
+    EXPECT_EQ(sc.model, "dry");
+    EXPECT_EQ(sc.end_time, 1.5);
+    EXPECT_EQ(sc.chute.size(), 3u);
+    EXPECT_EQ(sc.output_times.size(), 6u);
+  }
+}
+
+TEST(Scene, MinimalSceneTakesTheDefaults) {
+  const Scene sc = read_scene(write_scene("good.toml", good));
+  EXPECT_EQ(sc.numerics.order, 2);
+  EXPECT_EQ(sc.numerics.cfl, 0.45);
+  EXPECT_EQ(sc.numerics.limiter, Limiter::minmod);
+  EXPECT_NEAR(sc.dry.basal_friction_angle, 20 * M_PI / 180, 1e-15);
+}
+
+TEST(Scene, ErrorsNameTheFileTheKeyAndWhatWasExpected) {
+  struct Case { std::string edit, expect; };
+  const Case cases[] = {
+      {"[numerics]\ncfl = 1.2\n", "[numerics] cfl: expected a number in [1e-06, 1), found 1.2"},
+      {"[numerics]\nlimiter = \"superbee\"\n", "[numerics] limiter: expected one of: barth_jespersen, minmod, none; found \"superbee\""},
+      {"[numerics]\nspeed = 3\n", "[numerics] speed: unknown key"},
+      {"[output]\nframe = 3\n", "[output] frame: expected a string, found 3"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = error_of(good + c.edit);
+    EXPECT_NE(msg.find("bad.toml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
+  }
+  std::string text = good;
+  text.replace(text.find("basal_friction_angle = 20.0"), 27, "basal_friction_angle = -3");
+  EXPECT_NE(error_of(text).find("[model] basal_friction_angle: expected a number in [0, 90) degrees, found -3"), std::string::npos)
+      << error_of(text);
+  text = good;
+  text.replace(text.find("depth = 0.1"), 11, "");
+  EXPECT_NE(error_of(text).find("[initial] depth: missing"), std::string::npos) << error_of(text);
+  text = good;
+  text.replace(text.find("box.geo"), 7, "nothere.msh");
+  EXPECT_NE(error_of(text).find("does not exist"), std::string::npos) << error_of(text);
+  EXPECT_NE(error_of("[mesh\nfile = 1").find("line 1"), std::string::npos) << error_of("[mesh\nfile = 1");
+}
+
+TEST(Scene, UnmappedBoundaryNamesAreInputErrors) {
+  const Scene sc = read_scene(write_scene("good.toml", good + "[boundaries]\nsides = \"wall\"\n"));
+  EXPECT_EQ(sc.boundary_for("sides", "m.msh").kind, BoundaryKind::wall);
+  EXPECT_EQ(sc.boundary_for("outflow", "m.msh").kind, BoundaryKind::outflow);
+  try {
+    sc.boundary_for("gate", "m.msh");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("\"gate\""), std::string::npos);
+  }
+}

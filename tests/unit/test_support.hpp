@@ -1,0 +1,23 @@
+// Helpers shared by the tests: unstructured gmsh meshes of rectangles with a bed, and runs.
+#pragma once
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "mesh/gmsh_io.hpp"
+#include "mesh/mesh.hpp"
+
+namespace granfv::test {
+
+inline Mesh rectangle(double x0, double x1, double y0, double y1, double size,
+                      std::function<double(double, double)> bed = nullptr,
+                      std::array<std::string, 4> names = {"wall", "wall", "wall", "wall"}) {
+  RawMesh raw = mesh_rectangle(x0, x1, y0, y1, size, names);
+  if (bed)
+    for (auto& n : raw.nodes) n[2] = bed(n[0], n[1]);
+  return build_mesh(raw);
+}
+
+inline std::string source_path(const std::string& rel) { return std::string(GRANFV_SOURCE_DIR) + "/" + rel; }
+
+}  // namespace granfv::test
