@@ -297,7 +297,7 @@ Scene read_scene(const std::string& path) {
   // [numerics]
   Section num(path, "numerics", sub(path, root, "numerics", false),
               {"order", "limiter", "time_integrator", "edge_gauss_points", "cfl", "desingularisation_depth", "draining",
-               "wet_dry_reconstruction", "rest_preserving"});
+               "wet_dry_reconstruction", "rest_preserving", "dry_depth"});
   auto& o = sc.numerics;
   const double order = num.number_or("order", 2, 1, 2);
   if (order != 1 && order != 2) num.fail("order", "expected 1 or 2");
@@ -312,6 +312,7 @@ Scene read_scene(const std::string& path) {
   o.edge_gauss_points = static_cast<int>(gp);
   o.cfl = num.number_or("cfl", 0.45, 1e-6, 1.0, "", true);
   o.desingularisation_depth = num.number_or("desingularisation_depth", 1e-5, 0.0, 1.0, " m");
+  o.dry_depth = num.number_or("dry_depth", 1e-5, 0.0, 1.0, " m");
   o.draining = num.boolean("draining", true);
   o.wet_dry_reconstruction = num.boolean("wet_dry_reconstruction", true);
   o.rest_preserving = num.boolean("rest_preserving", true);

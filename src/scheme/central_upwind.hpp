@@ -5,11 +5,14 @@
 // a_in = -min(u-_n - c-, u+_n - c+, 0). Generic over the model: it needs flux, conserved and
 // celerity. U- is the inside (left) state, U+ the outside (right) one.
 // rest_preserving: across a point where both sides are exactly at rest (zero velocity) the
-// diffusion term is dropped: the physical mass flux is zero there and a deposit held by Coulomb
-// friction must not creep by numerical diffusion (granfv's choice, docs/scheme.md). The momentum
-// flux is then the mean of the two pressures; a lake at rest is unaffected (its jump is zero).
+// diffusion term is dropped (the physical mass flux is zero there) and the pressure part of the
+// momentum flux is the geometric mean sqrt(p- p+) (= g cos(zeta) h- h+ / 2 for the dry model).
+// Then each side feels a share of the pressure jump proportional to its own depth, so a deposit
+// held by Coulomb friction neither creeps by numerical diffusion nor is pushed out at its thin
+// margins (granfv's choice, docs/scheme.md). A lake at rest is unaffected: both sides are equal.
 #pragma once
 #include <algorithm>
+#include <cmath>
 
 namespace granfv {
 
@@ -26,13 +29,19 @@ inline double central_upwind_flux(const Model& model, const double* PL, const do
     for (int v = 0; v < NC; ++v) H[v] = 0.0;
     return 0.0;
   }
+  if (rest_preserving && PL[1] == 0.0 && PL[2] == 0.0 && PR[1] == 0.0 && PR[2] == 0.0) {
+    const double p = std::sqrt(model.pressure(PL, cos_zeta) * model.pressure(PR, cos_zeta));
+    for (int v = 0; v < NC; ++v) H[v] = 0.0;
+    H[Model::momentum_x] = p * nx;
+    H[Model::momentum_y] = p * ny;
+    return std::max(a_out, a_in);
+  }
   double FL[NC], FR[NC], UL[NC], UR[NC];
   model.flux(PL, nx, ny, cos_zeta, FL);
   model.flux(PR, nx, ny, cos_zeta, FR);
   model.conserved(PL, UL);
   model.conserved(PR, UR);
-  const bool at_rest = rest_preserving && PL[1] == 0.0 && PL[2] == 0.0 && PR[1] == 0.0 && PR[2] == 0.0;
-  const double inv = 1.0 / sum, diffusion = at_rest ? 0.0 : a_out * a_in * inv;
+  const double inv = 1.0 / sum, diffusion = a_out * a_in * inv;
   for (int v = 0; v < NC; ++v) H[v] = (a_out * FL[v] + a_in * FR[v]) * inv - diffusion * (UR[v] - UL[v]);
   return std::max(a_out, a_in);
 }

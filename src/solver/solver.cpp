@@ -397,27 +397,32 @@ void Solver<Model>::update(const double* Ustage, const double* U0, double a0, do
     Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
     // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
     if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
-    // implicit part: friction, drag (models)
+    // the stage's output, a convex combination with the step's start (SSP)
+    double Uc[NC];
+    for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+    // implicit part (friction, drag: models) on the stage's output, over the weight (1 - a0) dt
+    // this stage carries: then a state whose driving stress stays below the Coulomb bound comes
+    // exactly to rest, which a projection of E(U) alone, averaged with U0, never reaches.
     {
-      const double h = model_.depth(Ue), M = model_.inertial_mass(Ue);
+      const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
       double u = 0.0;
       if (h > 0.0 && M > 0.0) {
         const double h4 = h * h * h * h;
         const double f = h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / std::sqrt(h4 + eps4_);
-        const double qx = Ue[Model::momentum_x] * f, qy = Ue[Model::momentum_y] * f;
-        u = qx;
-        if (h4 < eps4_) {  // thin layer: momentum from the desingularised velocity
-          Ue[Model::momentum_x] = M * qx;
-          Ue[Model::momentum_y] = M * qy;
+        u = Uc[Model::momentum_x] * f;
+        if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
+          Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
+          u = 0.0;
+        } else if (h4 < eps4_) {  // thin layer: momentum from the desingularised velocity
+          Uc[Model::momentum_y] *= f * M;
+          Uc[Model::momentum_x] = M * u;
         }
-        (void)qy;
       }
-      model_.implicit_step(Ue, u, slope_[c], dt);
+      model_.implicit_step(Uc, u, slope_[c], (1.0 - a0) * dt);
     }
     for (int v = 0; v < NC; ++v) {
-      const double value = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
-      Uout[static_cast<std::size_t>(v) * n + c] = value;
-      if (!std::isfinite(value)) bad = true;
+      Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
+      if (!std::isfinite(Uc[v])) bad = true;
     }
     if (Uout[c] < 0.0) bad = true;
   }
