@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Command-line behaviour: exit codes, messages that name the file and the problem, and no
+# output written on bad input. Usage: test_cli.sh GRANFV SOURCE_DIR
+set -u
+granfv=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+check() {  # name expected_code pattern command...
+  local name=$1 code=$2 pattern=$3
+  shift 3
+  "$@" >"$work/out" 2>&1
+  local got=$?
+  if [ "$got" -eq "$code" ] && grep -qF -- "$pattern" "$work/out"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL $name: exit $got (expected $code), output:"
+    sed 's/^/  | /' "$work/out"
+    echo "  expected to contain: $pattern"
+  fi
+}
+
+# a vertical dam face (no ramp) is rejected with the reason, and no .msh is written
+check "vertical face" 2 "degenerate triangle" "$granfv" mesh "$src/geo/chute_dam.geo" -o "$work/v.msh" -setnumber ramp_width 0
+[ -e "$work/v.msh" ] && { echo "FAIL: a .msh was written for a rejected mesh"; failed=$((failed + 1)); }
+check "mesh ok" 0 "triangles" "$granfv" mesh "$src/geo/chute_plain.geo" -o "$work/plain.msh" -setnumber size_far 0.05
+check "info" 0 "verdict     valid" "$granfv" info "$work/plain.msh"
+check "missing mesh" 2 "nothere.msh: cannot open" "$granfv" info "$work/nothere.msh"
+check "not a number" 2 "-setnumber size_far: expected a number" "$granfv" mesh "$src/geo/chute_plain.geo" -o "$work/x.msh" -setnumber size_far abc
+
+# a bad scene: exit 2, message names the file and the key, no output directory created
+sed -e 's/basal_friction_angle = 24.0/basal_friction_angle = 95.0/' -e "s|../../geo/|$src/geo/|" \
+  "$src/tests/data/cap_on_plain_chute.toml" > "$work/bad_friction.toml"
+check "bad scene value" 2 "bad_friction.toml: [model] basal_friction_angle: expected a number in [0, 90) degrees, found 95" \
+  "$granfv" run "$work/bad_friction.toml" --out "$work/out_bad"
+[ -e "$work/out_bad" ] && { echo "FAIL: bad input created the output directory"; failed=$((failed + 1)); }
+printf '[mesh]\nfile = "'"$src"'/geo/chute_plain.geo"\n[mesh.parameters]\nsize_far = 0.05\n[model]\nkind = "dry"\nbasal_friction_angle = 20\n[initial]\nkind = "uniform"\ndepth = 0.01\n[time]\nend = 0.01\n[boundaries]\nwall = "sticky"\n' > "$work/bad_boundary.toml"
+check "bad boundary kind" 2 '[boundaries] wall: expected "wall", "outflow" or an inflow table, found "sticky"' \
+  "$granfv" run "$work/bad_boundary.toml" --out "$work/out_bad2"
+check "usage" 2 "scene is required" "$granfv" run
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
