@@ -31,20 +31,23 @@ std::string point(const RawMesh& m, int n) {
   return s.str();
 }
 
-// Morton (Z-order) key of a point in the bounding box, 16 bits per axis: cells sorted by it are
-// neighbours in memory as in space (ARCHITECTURE.md: gmsh's order is poor for caches).
-std::uint32_t morton(double x, double y, double x0, double y0, double scale) {
-  auto spread = [](std::uint32_t v) {
-    v &= 0xFFFF;
-    v = (v | (v << 8)) & 0x00FF00FF;
-    v = (v | (v << 4)) & 0x0F0F0F0F;
-    v = (v | (v << 2)) & 0x33333333;
-    v = (v | (v << 1)) & 0x55555555;
-    return v;
-  };
-  const auto ix = static_cast<std::uint32_t>(std::clamp((x - x0) * scale, 0.0, 65535.0));
-  const auto iy = static_cast<std::uint32_t>(std::clamp((y - y0) * scale, 0.0, 65535.0));
-  return spread(ix) | (spread(iy) << 1);
+// Hilbert-curve key of a point in the bounding box, 16 bits per axis: cells sorted by it are
+// neighbours in memory as in space (ARCHITECTURE.md: gmsh's order is poor for caches; measured in
+// docs/performance.md). The classic xy -> d map (Hilbert 1891; Warren, Hacker's Delight 16).
+std::uint64_t hilbert(double x, double y, double x0, double y0, double scale) {
+  constexpr std::uint32_t n = 1u << 16;
+  auto X = static_cast<std::uint32_t>(std::clamp((x - x0) * scale, 0.0, n - 1.0));
+  auto Y = static_cast<std::uint32_t>(std::clamp((y - y0) * scale, 0.0, n - 1.0));
+  std::uint64_t d = 0;
+  for (std::uint32_t s = n / 2; s > 0; s /= 2) {
+    const std::uint32_t rx = (X & s) > 0, ry = (Y & s) > 0;
+    d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
+    if (ry == 0) {
+      if (rx == 1) X = n - 1 - X, Y = n - 1 - Y;
+      std::swap(X, Y);
+    }
+  }
+  return d;
 }
 
 // The triangles, each taken counter-clockwise in (x, y).
@@ -162,7 +165,7 @@ Mesh build_mesh(const RawMesh& raw, bool renumber) {
   }
   const int nt = static_cast<int>(raw.triangles.size());
   const std::vector<std::array<int, 3>> tris = counter_clockwise(raw);
-  // cell order: Morton curve of the centroids
+  // cell order: Hilbert curve of the centroids
   std::vector<int> order(nt);
   std::iota(order.begin(), order.end(), 0);
   if (renumber) {
@@ -172,11 +175,11 @@ Mesh build_mesh(const RawMesh& raw, bool renumber) {
       y0 = std::min(y0, n[1]), y1 = std::max(y1, n[1]);
     }
     const double scale = 65535.0 / std::max({x1 - x0, y1 - y0, 1e-300});
-    std::vector<std::uint32_t> key(nt);
+    std::vector<std::uint64_t> key(nt);
     for (int t = 0; t < nt; ++t) {
       double cx = 0, cy = 0;
       for (int i = 0; i < 3; ++i) cx += raw.nodes[tris[t][i]][0] / 3, cy += raw.nodes[tris[t][i]][1] / 3;
-      key[t] = morton(cx, cy, x0, y0, scale);
+      key[t] = hilbert(cx, cy, x0, y0, scale);
     }
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
   }

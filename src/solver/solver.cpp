@@ -75,8 +75,40 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   }
   U_.assign(static_cast<std::size_t>(NC) * n, 0.0);
   U0_ = U_;
-  P_.assign(static_cast<std::size_t>(NP) * n, 0.0);
-  wstar_.assign(n, 0.0);
+  cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);
+  geometry_.resize(n);
+  for (int c = 0; c < n; ++c) {
+    CellGeometry& g = geometry_[c];
+    const double cx = mesh_.centroid_x[c], cy = mesh_.centroid_y[c];
+    for (int i = 0; i < 3; ++i) {
+      const int node = mesh_.cell_nodes[c][i];
+      g.vx[i] = mesh_.node_x[node] - cx;
+      g.vy[i] = mesh_.node_y[node] - cy;
+      g.vb[i] = mesh_.node_b[node];
+    }
+    double dx[3], dy[3];
+    for (int i = 0; i < 3; ++i) {
+      const int e = mesh_.cell_edges[c][i];
+      g.edge[i] = e;
+      g.side[i] = mesh_.edge_cells[e][0] == c ? 0 : 1;
+      const double sign = g.side[i] == 0 ? 1.0 : -1.0;
+      g.onx[i] = sign * mesh_.edge_nx[e];
+      g.ony[i] = sign * mesh_.edge_ny[e];
+      g.len[i] = mesh_.edge_length[e];
+      g.slot[i] = static_cast<int>((static_cast<std::size_t>(e) * 2 + g.side[i]) * ngp_ * NP);
+      const int nb = mesh_.cell_neighbors[c][i];
+      if (nb >= 0) {
+        dx[i] = mesh_.centroid_x[nb] - cx;
+        dy[i] = mesh_.centroid_y[nb] - cy;
+      } else {  // the centroid mirrored across the boundary edge
+        const int j = (i + 1) % 3;
+        const double d = 0.5 * ((g.vx[i] + g.vx[j]) * g.onx[i] + (g.vy[i] + g.vy[j]) * g.ony[i]);
+        dx[i] = 2 * d * g.onx[i];
+        dy[i] = 2 * d * g.ony[i];
+      }
+    }
+    g.stencil = make_stencil(dx, dy);
+  }
   partial_.assign(n, 0);
   pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * ngp_ * NP, 0.0);
   bed_source_.assign(2 * static_cast<std::size_t>(n), 0.0);
@@ -146,14 +178,15 @@ void Solver<Model>::compute_primitives(const double* U) {
     if (!(P[0] > 0.0)) {
       for (int v = 0; v < NP; ++v) P[v] = 0.0;
     }
-    for (int v = 0; v < NP; ++v) P_[static_cast<std::size_t>(v) * n + c] = P[v];
+    double* out = &cell_[static_cast<std::size_t>(c) * NS];
+    for (int v = 0; v < NP; ++v) out[v] = P[v];
     const auto& b = sorted_bed_[c];
     const double h = P[0];
     if (options_.wet_dry_reconstruction && h < b[2] - mesh_.cell_bed[c]) {
-      wstar_[c] = h > 0.0 ? flat_level(h, b[0], b[1], b[2]) : mesh_.cell_bed[c];
+      out[NP] = h > 0.0 ? flat_level(h, b[0], b[1], b[2]) : mesh_.cell_bed[c];
       partial_[c] = 1;
     } else {
-      wstar_[c] = mesh_.cell_bed[c] + h;
+      out[NP] = mesh_.cell_bed[c] + h;
       partial_[c] = 0;
     }
   }
@@ -183,31 +216,21 @@ void Solver<Model>::reconstruct() {
   const Limiter limiter = options_.limiter;
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < n; ++c) {
-    const auto& nodes = mesh_.cell_nodes[c];
-    const double cx = mesh_.centroid_x[c], cy = mesh_.centroid_y[c];
+    const CellGeometry& geo = geometry_[c];
+    const double* self = &cell_[static_cast<std::size_t>(c) * NS];
     double P[NP];
-    for (int v = 0; v < NP; ++v) P[v] = P_[static_cast<std::size_t>(v) * n + c];
-    const double h = P[0];
-    // vertex offsets and beds
-    double vx[3], vy[3], vb[3];
-    for (int i = 0; i < 3; ++i) {
-      vx[i] = mesh_.node_x[nodes[i]] - cx;
-      vy[i] = mesh_.node_y[nodes[i]] - cy;
-      vb[i] = mesh_.node_b[nodes[i]];
-    }
+    for (int v = 0; v < NP; ++v) P[v] = self[v];
+    const double h = P[0], wstar = self[NP];
     // edge points, in the cell's local orientation: edge i from vertex i to i+1, parameter s
-    int edge_id[3], side[3];
     double s_of[3][2];
     double px[6], py[6];
     for (int i = 0; i < 3; ++i) {
-      edge_id[i] = mesh_.cell_edges[c][i];
-      side[i] = mesh_.edge_cells[edge_id[i]][0] == c ? 0 : 1;
+      const int j = i == 2 ? 0 : i + 1;
       for (int g = 0; g < ngp; ++g) {
-        const double s = side[i] == 0 ? gauss_t_[g] : 1.0 - gauss_t_[g];
+        const double s = geo.side[i] == 0 ? gauss_t_[g] : 1.0 - gauss_t_[g];
         s_of[i][g] = s;
-        const int j = (i + 1) % 3;
-        px[i * ngp + g] = (1 - s) * vx[i] + s * vx[j];
-        py[i * ngp + g] = (1 - s) * vy[i] + s * vy[j];
+        px[i * ngp + g] = (1 - s) * geo.vx[i] + s * geo.vx[j];
+        py[i * ngp + g] = (1 - s) * geo.vy[i] + s * geo.vy[j];
       }
     }
     // vertex values of h and the gradients of the other primitives
@@ -217,40 +240,33 @@ void Solver<Model>::reconstruct() {
     const bool wet = h > 0.0;
     const bool partial = partial_[c] != 0;
     if (wet && second && !partial) {
-      double dx[3], dy[3], dw[3];
+      double dw[3];
       double dq[NP][3];
       for (int k = 0; k < 3; ++k) {
         const int nb = mesh_.cell_neighbors[c][k];
         if (nb >= 0) {
-          dx[k] = mesh_.centroid_x[nb] - cx;
-          dy[k] = mesh_.centroid_y[nb] - cy;
-          dw[k] = wstar_[nb] - wstar_[c];
-          const bool nb_wet = P_[nb] > 0.0;
-          for (int v = 1; v < NP; ++v) dq[v][k] = nb_wet ? P_[static_cast<std::size_t>(v) * n + nb] - P[v] : 0.0;
-        } else {  // ghost: the centroid mirrored across the edge, the state by the boundary kind
-          const int e = edge_id[k];
-          const double sign = side[k] == 0 ? 1.0 : -1.0;
-          const double nx = sign * mesh_.edge_nx[e], ny = sign * mesh_.edge_ny[e];
-          const double d = 0.5 * ((vx[k] + vx[(k + 1) % 3]) * nx + (vy[k] + vy[(k + 1) % 3]) * ny);
-          dx[k] = 2 * d * nx;
-          dy[k] = 2 * d * ny;
+          const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
+          dw[k] = other[NP] - wstar;
+          const bool nb_wet = other[0] > 0.0;
+          for (int v = 1; v < NP; ++v) dq[v][k] = nb_wet ? other[v] - P[v] : 0.0;
+        } else {  // ghost state by the boundary kind
           double G[NP];
-          ghost(P, e, G);
+          ghost(P, geo.edge[k], G);
           dw[k] = G[0] - h;
           for (int v = 1; v < NP; ++v) dq[v][k] = G[v] - P[v];
         }
       }
       double g0x, g0y;
       if (ngp == 1)
-        limited_gradient<3>(limiter, dx, dy, dw, px, py, g0x, g0y);
+        limited_gradient<3>(limiter, geo.stencil, dw, px, py, g0x, g0y);
       else
-        limited_gradient<6>(limiter, dx, dy, dw, px, py, g0x, g0y);
+        limited_gradient<6>(limiter, geo.stencil, dw, px, py, g0x, g0y);
       // depths at the vertices; where the surface would fall below the bed, move the plane so the
       // vertex depths stay >= 0 with the same mean (positivity, Bryson et al. 2011 sect. 2.2)
       double positive_sum = 0.0;
       bool negative = false;
       for (int i = 0; i < 3; ++i) {
-        hv[i] = wstar_[c] + g0x * vx[i] + g0y * vy[i] - vb[i];
+        hv[i] = wstar + g0x * geo.vx[i] + g0y * geo.vy[i] - geo.vb[i];
         if (hv[i] < 0.0) negative = true;
         else positive_sum += hv[i];
       }
@@ -262,8 +278,8 @@ void Solver<Model>::reconstruct() {
         double ghx = 0, ghy = 0;
         for (int i = 0; i < 3; ++i) {
           const int j = (i + 1) % 3, k = (i + 2) % 3;
-          ghx += hv[i] * (vy[j] - vy[k]) * inv2a;
-          ghy += hv[i] * (vx[k] - vx[j]) * inv2a;
+          ghx += hv[i] * (geo.vy[j] - geo.vy[k]) * inv2a;
+          ghy += hv[i] * (geo.vx[k] - geo.vx[j]) * inv2a;
         }
         gw[0] = mesh_.cell_bed_gradient[c][0] + ghx;
         gw[1] = mesh_.cell_bed_gradient[c][1] + ghy;
@@ -271,11 +287,11 @@ void Solver<Model>::reconstruct() {
         gw[0] = g0x, gw[1] = g0y;
       }
       for (int v = 1; v < NP; ++v) {
-        double d[3] = {dq[v][0], dq[v][1], dq[v][2]};
+        const double d[3] = {dq[v][0], dq[v][1], dq[v][2]};
         if (ngp == 1)
-          limited_gradient<3>(limiter, dx, dy, d, px, py, grad[v][0], grad[v][1]);
+          limited_gradient<3>(limiter, geo.stencil, d, px, py, grad[v][0], grad[v][1]);
         else
-          limited_gradient<6>(limiter, dx, dy, d, px, py, grad[v][0], grad[v][1]);
+          limited_gradient<6>(limiter, geo.stencil, d, px, py, grad[v][0], grad[v][1]);
       }
     }
     // values at the edge points, and the well-balanced bed source
@@ -283,9 +299,7 @@ void Solver<Model>::reconstruct() {
     //   (1/|T|) sum_edges l sum_g w_g p(U_g) n  -  weight(U_c) grad w_c
     double sbx = 0.0, sby = 0.0;
     for (int i = 0; i < 3; ++i) {
-      const int e = edge_id[i], j = (i + 1) % 3;
-      const double sign = side[i] == 0 ? 1.0 : -1.0;
-      const double nx = sign * mesh_.edge_nx[e], ny = sign * mesh_.edge_ny[e];
+      const int e = geo.edge[i], j = i == 2 ? 0 : i + 1;
       double pressure_sum = 0.0;
       for (int g = 0; g < ngp; ++g) {
         const double s = s_of[i][g];
@@ -294,7 +308,7 @@ void Solver<Model>::reconstruct() {
           for (int v = 0; v < NP; ++v) Q[v] = 0.0;
         } else {
           if (partial) {  // flat surface at the cell's rest level
-            Q[0] = std::max(0.0, wstar_[c] - ((1 - s) * vb[i] + s * vb[j]));
+            Q[0] = std::max(0.0, wstar - ((1 - s) * geo.vb[i] + s * geo.vb[j]));
           } else {
             Q[0] = (1 - s) * hv[i] + s * hv[j];
           }
@@ -303,16 +317,21 @@ void Solver<Model>::reconstruct() {
             for (int v = 0; v < NP; ++v) Q[v] = 0.0;
           }
         }
-        double* out = &pts_[((static_cast<std::size_t>(e) * 2 + side[i]) * ngp + g) * NP];
+        double* out = &pts_[static_cast<std::size_t>(geo.slot[i]) + static_cast<std::size_t>(g) * NP];
         for (int v = 0; v < NP; ++v) out[v] = Q[v];
-        pressure_sum += gauss_w_[g] * model_.pressure(Q, gp_cos_[e * ngp + g]);
+        if (wet) pressure_sum += gauss_w_[g] * model_.pressure(Q, gp_cos_[e * ngp + g]);
       }
-      sbx += mesh_.edge_length[e] * pressure_sum * nx;
-      sby += mesh_.edge_length[e] * pressure_sum * ny;
+      sbx += geo.len[i] * pressure_sum * geo.onx[i];
+      sby += geo.len[i] * pressure_sum * geo.ony[i];
     }
-    const double weight = wet ? model_.weight(P, slope_[c].cos_zeta) : 0.0;
-    bed_source_[2 * c] = sbx / mesh_.area[c] - weight * gw[0];
-    bed_source_[2 * c + 1] = sby / mesh_.area[c] - weight * gw[1];
+    if (wet) {
+      const double weight = model_.weight(P, slope_[c].cos_zeta);
+      const double inv_area = 1.0 / mesh_.area[c];
+      bed_source_[2 * c] = sbx * inv_area - weight * gw[0];
+      bed_source_[2 * c + 1] = sby * inv_area - weight * gw[1];
+    } else {
+      bed_source_[2 * c] = bed_source_[2 * c + 1] = 0.0;
+    }
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "chute/profile.hpp"
 #include "mesh/mesh.hpp"
+#include "scheme/limiter.hpp"
 #include "scheme/options.hpp"
 
 namespace granfv {
@@ -80,12 +81,23 @@ class Solver {
   std::array<double, 2> gauss_t_{}, gauss_w_{};
   double eps4_;
 
+  // Per-cell geometry the reconstruction needs, precomputed once, stored cell by cell.
+  struct CellGeometry {
+    GradientStencil stencil;        // neighbour offsets (ghosts mirrored) and gradient weights
+    double vx[3], vy[3], vb[3];     // vertex offsets from the centroid, vertex beds
+    double onx[3], ony[3], len[3];  // outward unit normal and length of local edge i (vertices i, i+1)
+    int edge[3], slot[3];           // edge id; this side's first point in pts_
+    unsigned char side[3];          // 0: the cell is the edge's left cell
+  };
+  std::vector<CellGeometry> geometry_;
   std::vector<SlopeGeometry> slope_;          // per cell at the centroid
   std::vector<double> gp_cos_;                // per edge and Gauss point: cos zeta
   std::vector<std::array<double, 3>> sorted_bed_;  // per cell: vertex beds sorted
   std::vector<double> U_, U0_;                // conserved states
-  std::vector<double> P_;                     // primitives per cell, SoA: P_[v * n + c]
-  std::vector<double> wstar_;                 // surface used for gradients (flat level where partially flooded)
+  // per cell, cell by cell: the primitives and (last) the surface used for gradients, the flat
+  // rest level where the cell is partially flooded
+  static constexpr int NS = NP + 1;
+  std::vector<double> cell_;
   std::vector<unsigned char> partial_;        // 1: partially flooded cell
   std::vector<double> pts_;                   // reconstructed primitives at edge points: ((e*2+side)*ngp+g)*NP+v
   std::vector<double> bed_source_;            // per cell: x, y (well-balanced -weight grad b)
