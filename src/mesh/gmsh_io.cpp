@@ -134,7 +134,8 @@ RawMesh read_msh(const std::string& path) {
   return extract(path);
 }
 
-RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out) {
+RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out,
+                 double msh_version) {
   require_file(geo_path);
   GmshSession session(parameters);
   try {
@@ -148,7 +149,7 @@ RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, c
     const std::filesystem::path out(msh_out);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
     const std::string tmp = msh_out + ".part.msh";
-    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    gmsh::option::setNumber("Mesh.MshFileVersion", msh_version);
     gmsh::write(tmp);
     std::filesystem::rename(tmp, msh_out);
   }

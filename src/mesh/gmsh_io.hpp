@@ -16,9 +16,10 @@ using GeoParameters = std::vector<std::pair<std::string, double>>;  // gmsh -set
 RawMesh read_msh(const std::string& path);
 
 // Meshes a .geo file in 2-D with the given parameters (DefineConstant overrides) and returns
-// the triangulation; writes it to msh_out when that is not empty (written to a temporary name,
-// then renamed).
-RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out = "");
+// the triangulation; writes it to msh_out when that is not empty (in the given .msh format
+// version, 4.1 or 2.2; written to a temporary name, then renamed).
+RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out = "",
+                 double msh_version = 4.1);
 
 // Either of the above, by the file's extension.
 RawMesh load_mesh(const std::string& path, const GeoParameters& parameters = {});

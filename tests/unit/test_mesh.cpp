@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "common/error.hpp"
 #include "mesh/gmsh_io.hpp"
@@ -87,7 +89,52 @@ TEST(Mesh, RejectsDegenerateInvertedOverlappingAndUnnamed) {
   EXPECT_FALSE(check_mesh(empty).ok());
 }
 
-TEST(Mesh, ReadsBothMshVersionsOfTheShippedChute) {
+TEST(Mesh, ReadsMsh41And22Alike) {
+  const auto dir = std::filesystem::temp_directory_path() / "granfv_msh_versions";
+  std::filesystem::create_directories(dir);
+  const GeoParameters p = {{"size_far", 0.05}, {"size_near", 0.01}};
+  const RawMesh made = mesh_geo(test::source_path("geo/chute_dam.geo"), p, (dir / "v41.msh").string(), 4.1);
+  mesh_geo(test::source_path("geo/chute_dam.geo"), p, (dir / "v22.msh").string(), 2.2);
+  std::ifstream f22(dir / "v22.msh");
+  std::string header;
+  std::getline(f22, header), std::getline(f22, header);
+  EXPECT_EQ(header.substr(0, 3), "2.2");
+  const Mesh a = build_mesh(read_msh((dir / "v41.msh").string()));
+  const Mesh b = build_mesh(read_msh((dir / "v22.msh").string()));
+  ASSERT_EQ(a.n_cells, static_cast<int>(made.triangles.size()));
+  ASSERT_EQ(a.n_cells, b.n_cells);
+  EXPECT_EQ(a.boundary_names.size(), b.boundary_names.size());
+  EXPECT_NEAR(a.total_area(), b.total_area(), 1e-12);
+  double va = 0, vb = 0;
+  for (int c = 0; c < a.n_cells; ++c) va += a.area[c] * a.cell_bed[c], vb += b.area[c] * b.cell_bed[c];
+  EXPECT_NEAR(va, vb, 1e-15);
+  EXPECT_GT(va, 1e-4);
+}
+
+TEST(Mesh, RejectsQuadrilateralsAndEmptyMeshes) {
+  const auto dir = std::filesystem::temp_directory_path() / "granfv_quads";
+  std::filesystem::create_directories(dir);
+  const auto geo = dir / "quads.geo";
+  std::ofstream(geo) << "Point(1) = {0,0,0,0.2}; Point(2) = {1,0,0,0.2}; Point(3) = {1,1,0,0.2}; Point(4) = {0,1,0,0.2};\n"
+                        "Line(1) = {1,2}; Line(2) = {2,3}; Line(3) = {3,4}; Line(4) = {4,1};\n"
+                        "Curve Loop(1) = {1,2,3,4}; Plane Surface(1) = {1}; Recombine Surface{1};\n"
+                        "Physical Curve(\"wall\") = {1,2,3,4}; Physical Surface(\"d\") = {1};\n";
+  try {
+    mesh_geo(geo.string(), {});
+    FAIL() << "quadrilaterals accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected 3-node triangles only"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("quads.geo"), std::string::npos) << e.what();
+  }
+  const auto lines = dir / "lines.geo";
+  std::ofstream(lines) << "Point(1) = {0,0,0,0.2}; Point(2) = {1,0,0,0.2}; Line(1) = {1,2}; Physical Curve(\"wall\") = {1};\n";
+  const RawMesh raw = mesh_geo(lines.string(), {});
+  const auto check = check_mesh(raw);
+  ASSERT_FALSE(check.ok());
+  EXPECT_NE(check.problems[0].find("no triangles"), std::string::npos);
+}
+
+TEST(Mesh, ShippedChuteGeometriesMeshAndValidate) {
   for (const char* geo : {"geo/chute_dam.geo", "geo/chute_wedge.geo"}) {
     const RawMesh raw = mesh_geo(test::source_path(geo), {{"size_far", 0.05}, {"size_near", 0.01}});
     const Mesh m = build_mesh(raw);
