@@ -29,6 +29,7 @@ add_library(granfv_core
   src/solver/solver.cpp
   src/io/scene.cpp
   src/io/vtu.cpp
+  src/io/checkpoint.cpp
   src/app/simulation.cpp)
 target_include_directories(granfv_core PUBLIC src)
 target_compile_options(granfv_core PRIVATE -Wall -Wextra)

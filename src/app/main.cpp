@@ -1,9 +1,9 @@
 // granfv: the command-line front (SPEC §6).
 //   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]...
 //   granfv info MSH
-//   granfv run SCENE.toml [--out DIR] [--threads N] [--quiet]
+//   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet]
 //   granfv bench [--cells N] [--steps N] [--threads N] [--order 1|2]
-// Exit codes: 0 success, 2 bad input, 3 the run broke down.
+// Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM).
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -140,7 +140,9 @@ int main(int argc, char** argv) {
   int threads = 0;
   bool quiet = false;
   run->add_option("scene", scene_path, "the scene .toml")->required();
+  std::string restart;
   run->add_option("--out", out_dir, "output directory (overrides [output] directory)");
+  run->add_option("--restart", restart, "continue from this checkpoint (OUT/<scene>.ckpt)");
   run->add_option("--threads", threads, "OpenMP threads");
   run->add_flag("--quiet", quiet, "no progress lines");
 
@@ -188,7 +190,14 @@ int main(int argc, char** argv) {
       opt.output_directory = out_dir;
       opt.threads = threads;
       opt.quiet = quiet;
+      opt.restart = restart;
       const RunSummary s = run_scene(scene, opt);
+      if (s.interrupted) {
+        std::printf("%s: interrupted at step %ld; state in %s_interrupted.vtu, continue with --restart %s\n",
+                    scene.name.c_str(), s.steps, (std::filesystem::path(s.pvd).replace_extension("")).c_str(),
+                    s.checkpoint.c_str());
+        return 130;
+      }
       const double ns = 1e9 * s.solver_seconds / static_cast<double>(s.cell_steps);
       std::printf("%s: %ld steps, %ld cell-steps, %.3g cell-steps/s, %.1f ns per cell-step (solver), wall %.2f s, "
                   "mass error %.2e (relative, outflow %.4g of %.4g)\n",

@@ -12,7 +12,13 @@
 #include <omp.h>
 #endif
 
+#include <atomic>
+#include <csignal>
+#include <memory>
+#include <unistd.h>
+
 #include "common/error.hpp"
+#include "io/checkpoint.hpp"
 #include "io/vtu.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "models/dry.hpp"
@@ -73,12 +79,6 @@ int locate(const Mesh& m, double x, double y) {
   return -1;
 }
 
-std::string format_seconds(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", s);
-  return buf;
-}
-
 // Running per-cell peaks and the output fields.
 template <class Model>
 class FieldRecorder {
@@ -94,6 +94,13 @@ class FieldRecorder {
       h_max_[c] = std::max(h_max_[c], P[0]);
       speed_max_[c] = std::max(speed_max_[c], std::hypot(P[1], P[2]));
     }
+  }
+
+  const std::vector<double>& h_max() const { return h_max_; }
+  const std::vector<double>& speed_max() const { return speed_max_; }
+  void restore(std::vector<double> h_max, std::vector<double> speed_max) {
+    h_max_ = std::move(h_max);
+    speed_max_ = std::move(speed_max);
   }
 
   std::vector<CellField> fields() const {
@@ -140,66 +147,240 @@ std::vector<double> output_schedule(const Scene& sc) {
   return out;
 }
 
+std::atomic<int> stop_signal{0};
+extern "C" void on_stop_signal(int sig) { stop_signal.store(sig); }
+
+// Live progress on a terminal, plain periodic lines otherwise.
+class Progress {
+ public:
+  Progress(bool quiet, double end) : quiet_(quiet), tty_(isatty(STDERR_FILENO)), end_(end), start_(now()) {}
+  void update(double t, long steps, bool force = false) {
+    if (quiet_) return;
+    const double wall = now() - start_;
+    if (!force && wall - last_ < (tty_ ? 0.25 : 10.0)) return;
+    last_ = wall;
+    const double rate = wall > 0 ? (steps - steps0_) / wall : 0.0;
+    const double eta = t > t0_ ? (end_ - t) * wall / (t - t0_) : 0.0;
+    char line[160];
+    std::snprintf(line, sizeof line, "t = %.4f s of %g s (%5.1f%%), %ld steps, %.0f steps/s, ETA %.0f s", t, end_,
+                  end_ > 0 ? 100.0 * t / end_ : 100.0, steps, rate, eta);
+    if (tty_) std::fprintf(stderr, "\r%s\033[K", line);
+    else std::fprintf(stderr, "%s\n", line);
+  }
+  void start(double t, long steps) { t0_ = t, steps0_ = steps; }
+  void finish() {
+    if (!quiet_ && tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+  bool quiet_, tty_;
+  double end_, start_, last_ = -1e9, t0_ = 0;
+  long steps0_ = 0;
+};
+
 template <class Model>
-RunSummary run_model(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model,
-                     std::vector<BoundaryCondition> bcs) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const ChuteProfile chute(sc.chute);
-  Solver<Model> solver(mesh, chute, model, sc.numerics, std::move(bcs));
-  set_initial_state(solver, sc.initial);
-  const double mass0 = total_mass(solver);
-  if (!(mass0 > 0.0))
-    throw InputError(sc.file, "[initial]", "the initial state puts no material on the mesh " + sc.mesh_file +
-                                               " (is the release outside the chute?)");
-  std::vector<int> probe_cells;
-  for (const auto& p : sc.probes) {
-    const int c = locate(mesh, p.x, p.y);
-    if (c < 0) {
-      std::ostringstream s;
-      s << "probe \"" << p.name << "\" at (" << p.x << ", " << p.y << ") lies outside the mesh " << sc.mesh_file;
-      throw InputError(sc.file, "[output] probes", s.str());
+class Run {
+ public:
+  Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model, std::vector<BoundaryCondition> bcs)
+      : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute), solver_(mesh, chute_, model, sc.numerics, std::move(bcs)),
+        recorder_(solver_, chute_, sc), schedule_(output_schedule(sc)), hash_(scene_hash(sc, mesh)) {}
+
+  RunSummary execute() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    set_initial_state(solver_, sc_.initial);
+    const double mass0 = total_mass(solver_);
+    if (!(mass0 > 0.0))
+      throw InputError(sc_.file, "[initial]", "the initial state puts no material on the mesh " + sc_.mesh_file +
+                                                 " (is the release outside the chute?)");
+    locate_probes();
+    Checkpoint restart;
+    if (!opt_.restart.empty()) {
+      restart = read_checkpoint(opt_.restart);
+      if (restart.scene_hash != hash_ || restart.n_cells != static_cast<std::uint64_t>(mesh_.n_cells) ||
+          restart.n_cons != static_cast<std::uint64_t>(Model::n_cons))
+        throw InputError(opt_.restart, "", "this checkpoint belongs to another scene or mesh than " + sc_.file +
+                                               " (its scene hash differs)");
     }
-    probe_cells.push_back(c);
+    // all input valid: now, and only now, write
+    dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
+    std::error_code made;
+    std::filesystem::create_directories(dir_, made);
+    if (made || !std::filesystem::is_directory(dir_))
+      throw InputError(dir_, "", "cannot create the output directory" + (made ? " (" + made.message() + ")" : std::string()));
+    base_ = (std::filesystem::path(dir_) / sc_.name).string();
+    // temporaries (*.part) a killed run of this scene may have left
+    for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+      const std::string f = entry.path().filename().string();
+      if (f.rfind(sc_.name, 0) == 0 && entry.path().extension() == ".part") std::filesystem::remove(entry.path());
+    }
+    pvd_ = std::make_unique<PvdWriter>(base_ + ".pvd");
+    const bool resumed = !opt_.restart.empty();
+    open_series(resumed);
+    sum_.mass_initial = mass0;
+    sum_.pvd = pvd_->path();
+    sum_.diagnostics = base_ + "_diagnostics.csv";
+    std::size_t next = 0;
+    if (resumed) {
+      std::copy(restart.state.begin(), restart.state.end(), solver_.cons(0));
+      solver_.time = restart.time;
+      solver_.steps = restart.steps;
+      solver_.cell_steps = restart.cell_steps;
+      solver_.boundary_outflow = restart.boundary_outflow;
+      recorder_.restore(restart.h_max, restart.speed_max);
+      pvd_->restore(restart.pvd);
+      sum_.outputs_written = static_cast<int>(restart.outputs_written);
+      // the first output time after the checkpoint's (the schedule may extend past the old end)
+      while (next < schedule_.size() && schedule_[next] <= restart.time + 1e-12 * std::max(1.0, sc_.end_time)) ++next;
+    } else {
+      write_diagnostics(0.0);
+      recorder_.track();
+      write_output();
+      next = 1;
+    }
+    struct sigaction action {}, old_int{}, old_term{};
+    action.sa_handler = on_stop_signal;
+    sigaction(SIGINT, &action, &old_int);
+    sigaction(SIGTERM, &action, &old_term);
+    stop_signal.store(0);
+    Progress progress(opt_.quiet, sc_.end_time);
+    progress.start(solver_.time, solver_.steps);
+    const long steps_at_start = solver_.steps;
+    try {
+      while (next < schedule_.size()) {
+        if (stop_signal.load() != 0 || (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
+          sum_.interrupted = true;
+          write_vtu(base_ + "_interrupted.vtu", mesh_, chute_, sc_.physical_frame, recorder_.fields());
+          write_checkpoint_file(next);
+          break;
+        }
+        if (solver_.steps >= sc_.max_steps)
+          throw RunFailure("reached max_steps = " + std::to_string(sc_.max_steps) + " at t = " + std::to_string(solver_.time) + " s");
+        const double dt = solver_.step(schedule_[next] - solver_.time);
+        check_step(dt, schedule_[next]);
+        recorder_.track();
+        if (schedule_[next] - solver_.time <= 1e-12 * std::max(1.0, sc_.end_time)) {
+          solver_.time = schedule_[next];
+          write_output();
+          ++next;
+          if (sc_.checkpoint_interval > 0 && (sum_.outputs_written % sc_.checkpoint_interval == 0 || next == schedule_.size()))
+            write_checkpoint_file(next);
+        }
+        write_diagnostics(dt);
+        progress.update(solver_.time, solver_.steps, next == schedule_.size());
+      }
+    } catch (const RunFailure&) {
+      sigaction(SIGINT, &old_int, nullptr);
+      sigaction(SIGTERM, &old_term, nullptr);
+      progress.finish();
+      write_vtu(base_ + "_last_good.vtu", mesh_, chute_, sc_.physical_frame, recorder_.fields());
+      write_checkpoint_file(next);
+      throw;
+    }
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    progress.finish();
+    sum_.steps = solver_.steps;
+    sum_.cell_steps = solver_.steps - steps_at_start > 0 ? (solver_.steps - steps_at_start) * mesh_.n_cells : 0;
+    sum_.solver_seconds = solver_.times.total();
+    sum_.phases = solver_.times;
+    sum_.mass_final = total_mass(solver_);
+    sum_.mass_outflow = solver_.boundary_outflow;
+    sum_.relative_mass_error = (sum_.mass_final + sum_.mass_outflow - sum_.mass_initial) / sum_.mass_initial;
+    sum_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return sum_;
   }
-  // all input valid: now, and only now, write
-  const std::string dir = opt.output_directory.empty() ? sc.output_directory : opt.output_directory;
-  std::filesystem::create_directories(dir);
-  const std::string base = (std::filesystem::path(dir) / sc.name).string();
-  PvdWriter pvd(base + ".pvd");
-  std::ofstream diag(base + "_diagnostics.csv");
-  diag << "t,dt,mass,solid_mass,kinetic_energy,max_speed,front_x,active_cells,wall_s\n";
-  diag.precision(12);
-  std::ofstream probes;
-  if (!sc.probes.empty()) {
-    probes.open(base + "_probes.csv");
-    probes << "t";
-    for (const auto& p : sc.probes) probes << "," << p.name << "_h," << p.name << "_u," << p.name << "_v";
-    probes << "\n";
-    probes.precision(10);
+
+ private:
+  void locate_probes() {
+    for (const auto& p : sc_.probes) {
+      const int c = locate(mesh_, p.x, p.y);
+      if (c < 0) {
+        std::ostringstream s;
+        s << "probe \"" << p.name << "\" at (" << p.x << ", " << p.y << ") lies outside the mesh " << sc_.mesh_file;
+        throw InputError(sc_.file, "[output] probes", s.str());
+      }
+      probe_cells_.push_back(c);
+    }
   }
-  FieldRecorder<Model> recorder(solver, chute, sc);
-  RunSummary sum;
-  sum.mass_initial = mass0;
-  sum.pvd = pvd.path();
-  sum.diagnostics = base + "_diagnostics.csv";
-  const auto schedule = output_schedule(sc);
-  std::size_t next = 0;
-  auto write_output = [&]() {
-    if (!sc.write_fields) return;
+
+  // Diagnostics and probes: complete lines, flushed one by one (a killed run leaves whole lines).
+  void open_series(bool append) {
+    const auto mode = append ? std::ios::app : std::ios::trunc;
+    diag_.open(base_ + "_diagnostics.csv", std::ios::out | mode);
+    if (!append) diag_ << "t,dt,mass,solid_mass,kinetic_energy,max_speed,front_x,active_cells,wall_s\n";
+    diag_.precision(12);
+    if (!sc_.probes.empty()) {
+      probes_.open(base_ + "_probes.csv", std::ios::out | mode);
+      if (!append) {
+        probes_ << "t";
+        for (const auto& p : sc_.probes) probes_ << "," << p.name << "_h," << p.name << "_u," << p.name << "_v";
+        probes_ << "\n";
+      }
+      probes_.precision(10);
+    }
+    clock_start_ = std::chrono::steady_clock::now();
+  }
+
+  void check_step(double dt, double target) {
+    if (dt < sc_.min_time_step && target - (solver_.time - dt) > sc_.min_time_step) {
+      solver_.restore_previous();
+      std::ostringstream s;
+      s << "step " << solver_.steps + 1 << " at t = " << solver_.time << " s: time step " << dt
+        << " s fell below min_time_step = " << sc_.min_time_step << " s (time-step collapse)";
+      throw RunFailure(s.str());
+    }
+    for (int c = 0; c < mesh_.n_cells; ++c) {
+      double P[Model::n_prim];
+      solver_.primitive(c, P);
+      const double speed = std::hypot(P[1], P[2]);
+      if (speed > sc_.numerics.max_speed) {
+        solver_.restore_previous();
+        std::ostringstream s;
+        s << "step " << solver_.steps + 1 << " at t = " << solver_.time << " s: cell " << c << " at (x, y) = ("
+          << mesh_.centroid_x[c] << ", " << mesh_.centroid_y[c] << ") reached the speed " << speed << " m/s (h = " << P[0]
+          << " m) above numerics.max_speed = " << sc_.numerics.max_speed << " m/s; state restored to the last good step";
+        throw RunFailure(s.str());
+      }
+    }
+  }
+
+  void write_output() {
+    if (!sc_.write_fields) return;
     char name[64];
-    std::snprintf(name, sizeof name, "_%04d.vtu", sum.outputs_written);
-    const std::string file = sc.name + name;
-    write_vtu((std::filesystem::path(dir) / file).string(), mesh, chute, sc.physical_frame, recorder.fields());
-    pvd.add(solver.time, file);
-    ++sum.outputs_written;
-  };
-  auto write_diagnostics = [&](double dt) {
+    std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
+    const std::string file = sc_.name + name;
+    write_vtu((std::filesystem::path(dir_) / file).string(), mesh_, chute_, sc_.physical_frame, recorder_.fields());
+    pvd_->add(solver_.time, file);
+    ++sum_.outputs_written;
+  }
+
+  void write_checkpoint_file(std::size_t next) {
+    Checkpoint ck;
+    ck.scene_hash = hash_;
+    ck.n_cells = mesh_.n_cells;
+    ck.n_cons = Model::n_cons;
+    ck.time = solver_.time;
+    ck.boundary_outflow = solver_.boundary_outflow;
+    ck.steps = solver_.steps;
+    ck.cell_steps = solver_.cell_steps;
+    ck.next_output = static_cast<std::int64_t>(next);
+    ck.outputs_written = sum_.outputs_written;
+    ck.state.assign(solver_.cons(0), solver_.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh_.n_cells);
+    ck.h_max = recorder_.h_max();
+    ck.speed_max = recorder_.speed_max();
+    ck.pvd = pvd_->entries();
+    sum_.checkpoint = base_ + ".ckpt";
+    write_checkpoint(sum_.checkpoint, ck);
+  }
+
+  void write_diagnostics(double dt) {
     double mass = 0, ke = 0, vmax = 0, front = -INFINITY;
     long active = 0;
-    for (int c = 0; c < solver.n_cells(); ++c) {
+    for (int c = 0; c < solver_.n_cells(); ++c) {
       double P[Model::n_prim];
-      solver.primitive(c, P);
-      const double a = mesh.area[c];
+      solver_.primitive(c, P);
+      const double a = mesh_.area[c];
       const double v2 = P[1] * P[1] + P[2] * P[2];
       mass += P[0] * a;
       ke += 0.5 * Model::inertial_mass_prim(P) * v2 * a;
@@ -207,71 +388,43 @@ RunSummary run_model(const Scene& sc, const RunOptions& opt, const Mesh& mesh, c
         ++active;
         vmax = std::max(vmax, std::sqrt(v2));
       }
-      if (P[0] > sc.front_depth) front = std::max(front, mesh.centroid_x[c]);
+      if (P[0] > sc_.front_depth) front = std::max(front, mesh_.centroid_x[c]);
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    diag << solver.time << "," << dt << "," << mass << "," << mass << "," << ke << "," << vmax << ","
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start_).count();
+    std::ostringstream line;
+    line.precision(12);
+    line << solver_.time << "," << dt << "," << mass << "," << mass << "," << ke << "," << vmax << ","
          << (std::isfinite(front) ? front : 0.0) << "," << active << "," << wall << "\n";
-    if (probes.is_open()) {
-      probes << solver.time;
-      for (int c : probe_cells) {
+    diag_ << line.str() << std::flush;
+    if (probes_.is_open()) {
+      std::ostringstream p;
+      p.precision(10);
+      p << solver_.time;
+      for (int c : probe_cells_) {
         double P[Model::n_prim];
-        solver.primitive(c, P);
-        probes << "," << P[0] << "," << P[1] << "," << P[2];
+        solver_.primitive(c, P);
+        p << "," << P[0] << "," << P[1] << "," << P[2];
       }
-      probes << "\n";
-    }
-  };
-  write_diagnostics(0.0);
-  recorder.track();
-  write_output();
-  ++next;
-  const auto solve_start = std::chrono::steady_clock::now();
-  double last_report = 0;
-  while (next < schedule.size()) {
-    if (solver.steps >= sc.max_steps)
-      throw RunFailure("reached max_steps = " + std::to_string(sc.max_steps) + " at t = " + std::to_string(solver.time) + " s");
-    double dt;
-    try {
-      dt = solver.step(schedule[next] - solver.time);
-      if (dt < sc.min_time_step && schedule[next] - (solver.time - dt) > sc.min_time_step) {
-        std::ostringstream s;
-        s << "step " << solver.steps << " at t = " << solver.time << " s: time step " << dt
-          << " s fell below min_time_step = " << sc.min_time_step << " s (time-step collapse)";
-        throw RunFailure(s.str());
-      }
-    } catch (const RunFailure&) {
-      write_vtu(base + "_last_good.vtu", mesh, chute, sc.physical_frame, recorder.fields());
-      throw;
-    }
-    if (schedule[next] - solver.time <= 1e-12 * std::max(1.0, sc.end_time)) {
-      solver.time = schedule[next];
-      recorder.track();
-      write_output();
-      ++next;
-    } else {
-      recorder.track();
-    }
-    write_diagnostics(dt);
-    if (!opt.quiet) {
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();
-      if (wall - last_report > 2.0 || next == schedule.size()) {
-        last_report = wall;
-        std::cerr << "t = " << format_seconds(solver.time) << " s of " << sc.end_time << " s, step " << solver.steps
-                  << ", dt = " << dt << " s, wall " << format_seconds(wall) << " s\n";
-      }
+      p << "\n";
+      probes_ << p.str() << std::flush;
     }
   }
-  sum.steps = solver.steps;
-  sum.cell_steps = solver.cell_steps;
-  sum.solver_seconds = solver.times.total();
-  sum.phases = solver.times;
-  sum.mass_final = total_mass(solver);
-  sum.mass_outflow = solver.boundary_outflow;
-  sum.relative_mass_error = (sum.mass_final + sum.mass_outflow - sum.mass_initial) / sum.mass_initial;
-  sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return sum;
-}
+
+  const Scene& sc_;
+  const RunOptions& opt_;
+  const Mesh& mesh_;
+  ChuteProfile chute_;
+  Solver<Model> solver_;
+  FieldRecorder<Model> recorder_;
+  std::vector<double> schedule_;
+  std::uint64_t hash_;
+  std::vector<int> probe_cells_;
+  std::string dir_, base_;
+  std::unique_ptr<PvdWriter> pvd_;
+  std::ofstream diag_, probes_;
+  std::chrono::steady_clock::time_point clock_start_;
+  RunSummary sum_;
+};
 
 }  // namespace
 
@@ -288,7 +441,31 @@ RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
     bc.inflow = {spec.depth, spec.velocity[0], spec.velocity[1]};
     bcs.push_back(bc);
   }
-  return run_model(sc, opt, mesh, DryModel(sc.dry), std::move(bcs));
+  Run<DryModel> run(sc, opt, mesh, DryModel(sc.dry), std::move(bcs));
+  return run.execute();
+}
+
+std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
+  Hasher h;
+  h.integer(mesh.n_cells);
+  for (std::size_t i = 0; i < mesh.node_x.size(); ++i) h.number(mesh.node_x[i]), h.number(mesh.node_y[i]), h.number(mesh.node_b[i]);
+  for (const auto& t : mesh.cell_nodes) h.bytes(t.data(), sizeof t);
+  for (const auto& s : sc.chute) h.number(s.length), h.number(s.zeta_start), h.number(s.zeta_end);
+  h.text(sc.model);
+  h.number(sc.dry.gravity), h.number(sc.dry.basal_friction_angle), h.number(sc.dry.earth_pressure_coefficient);
+  const auto& ic = sc.initial;
+  h.text(ic.kind);
+  for (double v : {ic.center[0], ic.center[1], ic.radius, ic.offset, ic.x0, ic.depth_left, ic.depth_right, ic.level, ic.depth,
+                   ic.velocity[0], ic.velocity[1]})
+    h.number(v);
+  for (const auto& [name, b] : sc.boundaries) h.text(name), h.integer(static_cast<int>(b.kind)), h.number(b.depth);
+  const auto& o = sc.numerics;
+  h.integer(o.order), h.integer(static_cast<int>(o.limiter)), h.integer(static_cast<int>(o.time_integrator));
+  h.integer(o.edge_gauss_points), h.number(o.cfl), h.number(o.desingularisation_depth), h.number(o.dry_depth);
+  h.integer(o.draining), h.integer(o.wet_dry_reconstruction), h.integer(o.rest_preserving);
+  h.number(sc.output_interval);
+  for (double t : sc.output_times) h.number(t);
+  return h.value();
 }
 
 template void set_initial_state(Solver<DryModel>&, const InitialCondition&);

@@ -1,6 +1,7 @@
 // A scene run from file to outputs: scene -> mesh -> solver -> VTU/PVD, diagnostics, probes.
 // The composition layer over io/ and solver/; the granfv command is a thin front over it.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,8 +13,10 @@ namespace granfv {
 
 struct RunOptions {
   std::string output_directory;  // overrides the scene's when not empty
+  std::string restart;           // a checkpoint to continue from
   int threads = 0;               // 0: OpenMP's default
   bool quiet = false;
+  long stop_after_steps = -1;    // for tests: behave as if interrupted after this many steps
 };
 
 struct RunSummary {
@@ -24,8 +27,15 @@ struct RunSummary {
   double mass_initial = 0, mass_final = 0, mass_outflow = 0;
   double relative_mass_error = 0;  // (final + outflow - initial) / initial
   int outputs_written = 0;
+  bool interrupted = false;      // SIGINT or SIGTERM: checkpoint written, exit code 130
+  std::string checkpoint;        // the last checkpoint written
   PhaseTimes phases;
 };
+
+// The hash of everything in a scene that decides its state at a given time (mesh, chute, model,
+// initial state, boundaries, numerics, output schedule; not the end time): a checkpoint is only
+// taken by a scene with the same hash.
+std::uint64_t scene_hash(const Scene& scene, const Mesh& mesh);
 
 // Validates the scene, the mesh and the boundary mapping, then runs. Throws InputError before
 // anything is written; RunFailure (after writing the last good state) if the run breaks down.

@@ -51,7 +51,7 @@ class Section {
     }
     std::optional<double> v = n->value<double>();
     if (!v || !(n->is_floating_point() || n->is_integer()))
-      fail(key, "expected a number" + unit + ", found " + describe(*n) + line_of(*n));
+      fail(key, "expected a number" + (unit.empty() ? "" : " in" + unit) + ", found " + describe(*n) + line_of(*n));
     if (!(*v >= lo) || !(open_hi ? *v < hi : *v <= hi)) {
       std::ostringstream s;
       s << "expected a number" << range(lo, hi, open_hi) << unit << ", found " << *v << line_of(*n);
@@ -189,6 +189,9 @@ Scene read_scene(const std::string& path) {
   Section mesh(path, "mesh", sub(path, root, "mesh", true), {"file", "parameters"});
   const std::string mesh_file = mesh.any_string("file", "", true);
   sc.mesh_file = (dir / mesh_file).lexically_normal().string();
+  const std::string ext = std::filesystem::path(mesh_file).extension().string();
+  if (ext != ".msh" && ext != ".geo")
+    mesh.fail("file", "expected a .msh or .geo file, found \"" + mesh_file + "\" (unknown mesh file extension '" + ext + "')");
   if (!std::filesystem::exists(sc.mesh_file))
     mesh.fail("file", "the mesh file \"" + mesh_file + "\" (resolved to " + sc.mesh_file + ") does not exist");
   if (const toml::table* p = mesh.table("parameters")) {
@@ -297,7 +300,7 @@ Scene read_scene(const std::string& path) {
   // [numerics]
   Section num(path, "numerics", sub(path, root, "numerics", false),
               {"order", "limiter", "time_integrator", "edge_gauss_points", "cfl", "desingularisation_depth", "draining",
-               "wet_dry_reconstruction", "rest_preserving", "dry_depth"});
+               "wet_dry_reconstruction", "rest_preserving", "dry_depth", "max_speed"});
   auto& o = sc.numerics;
   const double order = num.number_or("order", 2, 1, 2);
   if (order != 1 && order != 2) num.fail("order", "expected 1 or 2");
@@ -313,13 +316,15 @@ Scene read_scene(const std::string& path) {
   o.cfl = num.number_or("cfl", 0.45, 1e-6, 1.0, "", true);
   o.desingularisation_depth = num.number_or("desingularisation_depth", 1e-5, 0.0, 1.0, " m");
   o.dry_depth = num.number_or("dry_depth", 1e-5, 0.0, 1.0, " m");
+  o.max_speed = num.number_or("max_speed", 1000.0, 1e-9, INFINITY, " m/s");
   o.draining = num.boolean("draining", true);
   o.wet_dry_reconstruction = num.boolean("wet_dry_reconstruction", true);
   o.rest_preserving = num.boolean("rest_preserving", true);
 
   // [output]
   Section out(path, "output", sub(path, root, "output", false),
-              {"directory", "frame", "fields", "at_rest_depth", "at_rest_speed", "front_depth", "probes"});
+              {"directory", "frame", "fields", "at_rest_depth", "at_rest_speed", "front_depth", "probes",
+               "checkpoint_interval"});
   sc.output_directory = out.any_string("directory", "out");
   const std::string physical = "physical";
   sc.physical_frame = out.string("frame", {"physical", "flat"}, &physical) == "physical";
@@ -327,6 +332,9 @@ Scene read_scene(const std::string& path) {
   sc.at_rest_depth = out.number_or("at_rest_depth", 1e-3, 0.0, INFINITY, " m");
   sc.at_rest_speed = out.number_or("at_rest_speed", 1e-3, 0.0, INFINITY, " m/s");
   sc.front_depth = out.number_or("front_depth", 1e-3, 0.0, INFINITY, " m");
+  const double ckpt = out.number_or("checkpoint_interval", 1, 0, 1e9, " outputs");
+  if (ckpt != std::floor(ckpt)) out.fail("checkpoint_interval", "expected a whole number of outputs");
+  sc.checkpoint_interval = static_cast<int>(ckpt);
   if (const toml::array* probes = out.array("probes")) {
     int i = 0;
     for (const auto& item : *probes) {

@@ -61,6 +61,7 @@ struct Scene {
   bool write_fields = true;
   double at_rest_depth = 1e-3, at_rest_speed = 1e-3, front_depth = 1e-3;
   std::vector<Probe> probes;
+  int checkpoint_interval = 1;  // write OUT/<name>.ckpt every this many outputs (0: only on failure or signal)
 
   // The kind for a mesh boundary name; throws InputError when it is neither known nor mapped.
   BoundarySpec boundary_for(const std::string& mesh_name, const std::string& mesh_file) const;

@@ -26,6 +26,8 @@ class PvdWriter {
  public:
   explicit PvdWriter(std::string path) : path_(std::move(path)) {}
   void add(double time, const std::string& vtu_file_name);  // rewrites the .pvd
+  void restore(std::vector<std::pair<double, std::string>> entries) { entries_ = std::move(entries); }
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
   const std::string& path() const { return path_; }
 
  private:

@@ -147,11 +147,17 @@ RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, c
   RawMesh raw = extract(geo_path);
   if (!msh_out.empty()) {
     const std::filesystem::path out(msh_out);
-    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
     const std::string tmp = msh_out + ".part.msh";
-    gmsh::option::setNumber("Mesh.MshFileVersion", msh_version);
-    gmsh::write(tmp);
-    std::filesystem::rename(tmp, msh_out);
+    try {
+      if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+      gmsh::option::setNumber("Mesh.MshFileVersion", msh_version);
+      gmsh::write(tmp);
+      std::filesystem::rename(tmp, msh_out);
+    } catch (...) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw InputError(msh_out, "", "cannot write the mesh file (is the directory writable?)");
+    }
   }
   return raw;
 }

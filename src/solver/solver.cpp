@@ -506,10 +506,21 @@ double Solver<Model>::step(double dt_max) {
     }
   }
   boundary_outflow += outflow;
+  last_outflow = outflow;
+  last_dt = dt;
   time += dt;
   ++steps;
   cell_steps += mesh_.n_cells;
   return dt;
+}
+
+template <class Model>
+void Solver<Model>::restore_previous() {
+  U_ = U0_;
+  time -= last_dt;
+  boundary_outflow -= last_outflow;
+  --steps;
+  cell_steps -= mesh_.n_cells;
 }
 
 template class Solver<DryModel>;

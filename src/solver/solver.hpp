@@ -54,10 +54,13 @@ class Solver {
   // One time step of at most dt_max; returns the step taken. Throws RunFailure (with the state
   // restored to the start of the step) on NaN, negative depth or a non-positive step.
   double step(double dt_max);
+  // Undoes the last step (state, time, counters): for failures found after it.
+  void restore_previous();
 
   double time = 0.0;
   long steps = 0;
   double boundary_outflow = 0.0;  // total of the first conserved quantity that left through the boundary
+  double last_dt = 0.0, last_outflow = 0.0;
   long cell_steps = 0;
   PhaseTimes times;
 

@@ -1,0 +1,133 @@
+#include "io/checkpoint.hpp"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.hpp"
+
+namespace granfv {
+
+void Hasher::bytes(const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h_ ^= p[i];
+    h_ *= 1099511628211ull;
+  }
+}
+
+namespace {
+
+constexpr char magic[8] = {'G', 'R', 'A', 'N', 'F', 'V', 'C', '1'};
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) { raw(&v, sizeof v); }
+  void raw(const void* p, std::size_t n) {
+    const auto* c = static_cast<const char*>(p);
+    buf.insert(buf.end(), c, c + n);
+  }
+  void doubles(const std::vector<double>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    raw(v.data(), v.size() * sizeof(double));
+  }
+  std::vector<char> buf;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& path, std::vector<char> data) : path_(path), data_(std::move(data)) {}
+  template <class T>
+  T get() {
+    T v;
+    raw(&v, sizeof v);
+    return v;
+  }
+  void raw(void* p, std::size_t n) {
+    if (pos_ + n > data_.size()) throw InputError(path_, "", "truncated checkpoint (expected more data)");
+    std::memcpy(p, data_.data() + pos_, n);
+    pos_ += n;
+  }
+  std::vector<double> doubles(std::uint64_t expected) {
+    const auto n = get<std::uint64_t>();
+    if (n != expected) throw InputError(path_, "", "corrupt checkpoint: an array has the wrong length");
+    std::vector<double> v(n);
+    raw(v.data(), n * sizeof(double));
+    return v;
+  }
+
+ private:
+  std::string path_;
+  std::vector<char> data_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Checkpoint& ck) {
+  Writer w;
+  w.raw(magic, sizeof magic);
+  w.put(ck.scene_hash), w.put(ck.n_cells), w.put(ck.n_cons);
+  w.put(ck.time), w.put(ck.boundary_outflow), w.put(ck.steps), w.put(ck.cell_steps);
+  w.put(ck.next_output), w.put(ck.outputs_written);
+  w.doubles(ck.state), w.doubles(ck.h_max), w.doubles(ck.speed_max);
+  w.put(static_cast<std::uint64_t>(ck.pvd.size()));
+  for (const auto& [t, f] : ck.pvd) {
+    w.put(t);
+    w.put(static_cast<std::uint64_t>(f.size()));
+    w.raw(f.data(), f.size());
+  }
+  Hasher sum;
+  sum.bytes(w.buf.data(), w.buf.size());
+  w.put(sum.value());
+  const std::string tmp = path + ".part";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size()));
+    if (!f) throw std::runtime_error("cannot write the checkpoint " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "cannot open the checkpoint");
+  std::vector<char> data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (data.size() < sizeof magic + 8 || std::memcmp(data.data(), magic, sizeof magic) != 0)
+    throw InputError(path, "", "not a granfv checkpoint (expected the header GRANFVC1)");
+  std::uint64_t stored;
+  std::memcpy(&stored, data.data() + data.size() - 8, 8);
+  Hasher sum;
+  sum.bytes(data.data(), data.size() - 8);
+  if (sum.value() != stored) throw InputError(path, "", "corrupt checkpoint: the checksum does not match");
+  data.resize(data.size() - 8);
+  Reader r(path, std::move(data));
+  char m[8];
+  r.raw(m, 8);
+  Checkpoint ck;
+  ck.scene_hash = r.get<std::uint64_t>();
+  ck.n_cells = r.get<std::uint64_t>();
+  ck.n_cons = r.get<std::uint64_t>();
+  ck.time = r.get<double>();
+  ck.boundary_outflow = r.get<double>();
+  ck.steps = r.get<std::int64_t>();
+  ck.cell_steps = r.get<std::int64_t>();
+  ck.next_output = r.get<std::int64_t>();
+  ck.outputs_written = r.get<std::int64_t>();
+  ck.state = r.doubles(ck.n_cells * ck.n_cons);
+  ck.h_max = r.doubles(ck.n_cells);
+  ck.speed_max = r.doubles(ck.n_cells);
+  const auto entries = r.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < entries; ++i) {
+    const double t = r.get<double>();
+    const auto len = r.get<std::uint64_t>();
+    if (len > 4096) throw InputError(path, "", "corrupt checkpoint: an output file name is too long");
+    std::string name(len, '\0');
+    r.raw(name.data(), len);
+    ck.pvd.emplace_back(t, name);
+  }
+  return ck;
+}
+
+}  // namespace granfv

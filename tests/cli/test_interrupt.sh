@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# SIGINT finishes the step, writes a checkpoint and a valid .pvd, exits 130; the checkpoint
+# finishes the run. SIGKILL at a random moment leaves only complete files that VTK's readers open.
+# Usage: test_interrupt.sh GRANFV SOURCE_DIR
+set -u
+granfv=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+sed -e "s|../../geo/|$src/geo/|" -e 's/^end = 3.0/end = 1.5/' -e 's/^output_interval = 0.5/output_interval = 0.02/' \
+  -e 's/size_far = 0.03/size_far = 0.015/' "$src/tests/data/cap_on_plain_chute.toml" > "$work/scene.toml"
+failed=0
+passed=0
+ok() { passed=$((passed + 1)); }
+no() { failed=$((failed + 1)); echo "FAIL $*"; }
+
+"$granfv" run "$work/scene.toml" --out "$work/int" --quiet > "$work/int.log" 2>&1 &
+pid=$!
+sleep 2
+kill -INT $pid
+wait $pid
+code=$?
+[ "$code" -eq 130 ] && ok || no "SIGINT: exit $code, expected 130: $(cat "$work/int.log")"
+[ -f "$work/int/cap_on_plain_chute.ckpt" ] && ok || no "SIGINT: no checkpoint"
+grep -q "continue with --restart" "$work/int.log" && ok || no "SIGINT: no restart hint"
+/usr/bin/python3 "$src/tests/cli/read_outputs.py" "$work/int" > /dev/null && ok || no "SIGINT: incomplete outputs"
+"$granfv" run "$work/scene.toml" --out "$work/int" --quiet --restart "$work/int/cap_on_plain_chute.ckpt" > "$work/res.log" 2>&1
+code=$?
+[ "$code" -eq 0 ] && ok || no "restart after SIGINT: exit $code: $(cat "$work/res.log")"
+grep -q "wrote 76 VTU files" "$work/res.log" && ok || no "restart after SIGINT: $(cat "$work/res.log")"
+
+for k in 1 2 3; do
+  "$granfv" run "$work/scene.toml" --out "$work/kill$k" --quiet > /dev/null 2>&1 &
+  pid=$!
+  sleep "0.$((RANDOM % 9 + 1))$k"
+  kill -9 $pid
+  wait $pid 2> /dev/null
+  if /usr/bin/python3 "$src/tests/cli/read_outputs.py" "$work/kill$k" > "$work/kill.log"; then ok; else no "SIGKILL $k: $(cat "$work/kill.log")"; fi
+done
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
