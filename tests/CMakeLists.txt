@@ -16,3 +16,14 @@ add_test(NAME cli_interrupt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interru
 set_tests_properties(cli_interrupt PROPERTIES LABELS unit)
 add_test(NAME bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_corpus.sh $<TARGET_FILE:granfv>)
 set_tests_properties(bad_inputs PROPERTIES LABELS unit)
+
+# Fuzz targets (clang's libFuzzer): cmake -DCMAKE_CXX_COMPILER=clang++ -DGRANFV_FUZZ=ON; run by tools/fuzz
+if(GRANFV_FUZZ)
+  foreach(target fuzz_scene fuzz_mesh)
+    add_executable(${target} fuzz/${target}.cpp)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${target} PRIVATE granfv_core)
+    target_compile_definitions(${target} PRIVATE GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endforeach()
+endif()

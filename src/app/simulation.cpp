@@ -22,6 +22,7 @@
 #include "io/vtu.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "models/dry.hpp"
+#include "models/mixture.hpp"
 #include "scheme/wet_dry.hpp"
 
 namespace granfv {
@@ -47,10 +48,22 @@ void set_initial_state(Solver<Model>& solver, const InitialCondition& ic) {
       h = flooded_depth(ic.level, m.node_b[t[0]], m.node_b[t[1]], m.node_b[t[2]]);
     } else if (ic.kind == "uniform") {
       h = ic.depth;
+    } else if (ic.kind == "profile") {  // h(x) piecewise linear through the points, 0 outside
+      h = cell_average(m, c, [&](double x, double) {
+        const auto& p = ic.profile;
+        if (p.empty() || x < p.front()[0] || x > p.back()[0]) return 0.0;
+        for (std::size_t i = 1; i < p.size(); ++i)
+          if (x <= p[i][0]) {
+            const double t = p[i][0] > p[i - 1][0] ? (x - p[i - 1][0]) / (p[i][0] - p[i - 1][0]) : 1.0;
+            return std::max(0.0, p[i - 1][1] + t * (p[i][1] - p[i - 1][1]));
+          }
+        return 0.0;
+      });
     }
     double P[Model::n_prim] = {};
     P[0] = h;
     if (h > 0) P[1] = ic.velocity[0], P[2] = ic.velocity[1];
+    if constexpr (Model::n_prim > 3) P[3] = ic.solid_fraction;
     solver.set_primitive(c, P);
   }
 }
@@ -124,7 +137,18 @@ class FieldRecorder {
       surface.values.push_back(m.cell_bed[c] + P[0]);
       rest.values.push_back(P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0);
     }
-    return {h, vel, speed, bed, surface, rest, CellField{"h_max", 1, h_max_}, CellField{"speed_max", 1, speed_max_}};
+    std::vector<CellField> out = {h, vel, speed, bed, surface, rest, CellField{"h_max", 1, h_max_},
+                                  CellField{"speed_max", 1, speed_max_}};
+    for (int k = 0; k < Model::n_outputs; ++k) out.push_back(CellField{Model::output_names[k], 1, {}});
+    if constexpr (Model::n_outputs > 0) {
+      for (int c = 0; c < n; ++c) {
+        double P[Model::n_prim], o[Model::n_outputs];
+        s_.primitive(c, P);
+        s_.model().outputs(P, s_.slope(c), o);
+        for (int k = 0; k < Model::n_outputs; ++k) out[8 + k].values.push_back(o[k]);
+      }
+    }
+    return out;
   }
 
  private:
@@ -183,7 +207,7 @@ template <class Model>
 class Run {
  public:
   Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model, std::vector<BoundaryCondition> bcs)
-      : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute), solver_(mesh, chute_, model, sc.numerics, std::move(bcs)),
+      : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), solver_(mesh, chute_, model, sc.numerics, std::move(bcs)),
         recorder_(solver_, chute_, sc), schedule_(output_schedule(sc)), hash_(scene_hash(sc, mesh)) {}
 
   RunSummary execute() {
@@ -314,7 +338,10 @@ class Run {
       probes_.open(base_ + "_probes.csv", std::ios::out | mode);
       if (!append) {
         probes_ << "t";
-        for (const auto& p : sc_.probes) probes_ << "," << p.name << "_h," << p.name << "_u," << p.name << "_v";
+        for (const auto& p : sc_.probes) {
+          probes_ << "," << p.name << "_h," << p.name << "_u," << p.name << "_v";
+          for (const char* f : Model::output_names) probes_ << "," << p.name << "_" << f;
+        }
         probes_ << "\n";
       }
       probes_.precision(10);
@@ -375,15 +402,16 @@ class Run {
   }
 
   void write_diagnostics(double dt) {
-    double mass = 0, ke = 0, vmax = 0, front = -INFINITY;
+    double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
     long active = 0;
     for (int c = 0; c < solver_.n_cells(); ++c) {
       double P[Model::n_prim];
       solver_.primitive(c, P);
       const double a = mesh_.area[c];
       const double v2 = P[1] * P[1] + P[2] * P[2];
-      mass += P[0] * a;
-      ke += 0.5 * Model::inertial_mass_prim(P) * v2 * a;
+      mass += solver_.cons(0)[c] * a;
+      solid += solver_.cons(Model::fraction_component >= 0 ? Model::fraction_component : 0)[c] * a;
+      ke += 0.5 * solver_.model().mass_of_prim(P) * v2 * a;
       if (P[0] > 0) {
         ++active;
         vmax = std::max(vmax, std::sqrt(v2));
@@ -393,7 +421,7 @@ class Run {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start_).count();
     std::ostringstream line;
     line.precision(12);
-    line << solver_.time << "," << dt << "," << mass << "," << mass << "," << ke << "," << vmax << ","
+    line << solver_.time << "," << dt << "," << mass << "," << solid << "," << ke << "," << vmax << ","
          << (std::isfinite(front) ? front : 0.0) << "," << active << "," << wall << "\n";
     diag_ << line.str() << std::flush;
     if (probes_.is_open()) {
@@ -404,6 +432,11 @@ class Run {
         double P[Model::n_prim];
         solver_.primitive(c, P);
         p << "," << P[0] << "," << P[1] << "," << P[2];
+        if constexpr (Model::n_outputs > 0) {
+          double o[Model::n_outputs];
+          solver_.model().outputs(P, solver_.slope(c), o);
+          for (double x : o) p << "," << x;
+        }
       }
       p << "\n";
       probes_ << p.str() << std::flush;
@@ -438,8 +471,12 @@ RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
     const BoundarySpec spec = sc.boundary_for(name, sc.mesh_file);
     BoundaryCondition bc;
     bc.kind = spec.kind;
-    bc.inflow = {spec.depth, spec.velocity[0], spec.velocity[1]};
+    bc.inflow = {spec.depth, spec.velocity[0], spec.velocity[1], spec.solid_fraction};
     bcs.push_back(bc);
+  }
+  if (sc.model == "mixture") {
+    Run<MixtureModel> run(sc, opt, mesh, MixtureModel(sc.mixture), std::move(bcs));
+    return run.execute();
   }
   Run<DryModel> run(sc, opt, mesh, DryModel(sc.dry), std::move(bcs));
   return run.execute();
@@ -451,8 +488,14 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
   for (std::size_t i = 0; i < mesh.node_x.size(); ++i) h.number(mesh.node_x[i]), h.number(mesh.node_y[i]), h.number(mesh.node_b[i]);
   for (const auto& t : mesh.cell_nodes) h.bytes(t.data(), sizeof t);
   for (const auto& s : sc.chute) h.number(s.length), h.number(s.zeta_start), h.number(s.zeta_end);
+  h.number(sc.chute_x_start);
   h.text(sc.model);
   h.number(sc.dry.gravity), h.number(sc.dry.basal_friction_angle), h.number(sc.dry.earth_pressure_coefficient);
+  const auto& mx = sc.mixture;
+  for (double v : {mx.gravity, mx.basal_friction_angle, mx.solid_density, mx.fluid_density, mx.critical_solid_fraction,
+                   mx.permeability, mx.fluid_viscosity, mx.drag_coefficient, mx.dilatancy_k1, mx.dilatancy_k2, sc.initial.solid_fraction})
+    h.number(v);
+  for (const auto& p : sc.initial.profile) h.number(p[0]), h.number(p[1]);
   const auto& ic = sc.initial;
   h.text(ic.kind);
   for (double v : {ic.center[0], ic.center[1], ic.radius, ic.offset, ic.x0, ic.depth_left, ic.depth_right, ic.level, ic.depth,
@@ -469,5 +512,6 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
 }
 
 template void set_initial_state(Solver<DryModel>&, const InitialCondition&);
+template void set_initial_state(Solver<MixtureModel>&, const InitialCondition&);
 
 }  // namespace granfv

@@ -7,7 +7,8 @@ namespace granfv {
 
 ChuteProfile::ChuteProfile() : ChuteProfile({ChuteSegment{1.0, 0.0, 0.0}}) {}
 
-ChuteProfile::ChuteProfile(std::vector<ChuteSegment> segments) : segments_(std::move(segments)) {
+ChuteProfile::ChuteProfile(std::vector<ChuteSegment> segments, double x_start)
+    : segments_(std::move(segments)), origin_(x_start) {
   if (segments_.empty()) throw std::invalid_argument("chute profile needs at least one segment");
   double x = 0, X = 0, Z = 0;
   for (const auto& s : segments_) {
@@ -29,6 +30,7 @@ ChuteProfile::ChuteProfile(std::vector<ChuteSegment> segments) : segments_(std::
 }
 
 int ChuteProfile::segment_of(double x) const {
+  x = local_x(x);
   int i = static_cast<int>(segments_.size()) - 1;
   while (i > 0 && x < x_start_[i]) --i;
   return i;
@@ -37,7 +39,7 @@ int ChuteProfile::segment_of(double x) const {
 double ChuteProfile::zeta(double x) const {
   const int i = segment_of(x);
   const auto& s = segments_[i];
-  const double local = x - x_start_[i];
+  const double local = local_x(x) - x_start_[i];
   if (local <= 0) return s.zeta_start;
   if (local >= s.length) return s.zeta_end;
   return s.zeta_start + (s.zeta_end - s.zeta_start) * local / s.length;
@@ -46,7 +48,7 @@ double ChuteProfile::zeta(double x) const {
 double ChuteProfile::kappa(double x) const {
   const int i = segment_of(x);
   const auto& s = segments_[i];
-  const double local = x - x_start_[i];
+  const double local = local_x(x) - x_start_[i];
   if (local < 0 || local > s.length) return 0.0;
   return (s.zeta_start - s.zeta_end) / s.length;  // kappa = -dzeta/dx
 }
@@ -59,7 +61,7 @@ SlopeGeometry ChuteProfile::local(double x) const {
 std::array<double, 3> ChuteProfile::to_physical(double x, double y, double e) const {
   const int i = segment_of(x);
   const auto& s = segments_[i];
-  const double local = x - x_start_[i];
+  const double local = local_x(x) - x_start_[i];
   double X = X_start_[i], Z = Z_start_[i];
   const double z = zeta(x);
   if (s.zeta_start == s.zeta_end || local <= 0 || local >= s.length) {

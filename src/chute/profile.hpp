@@ -21,7 +21,8 @@ struct SlopeGeometry {  // local values the models need at a point
 class ChuteProfile {
  public:
   ChuteProfile();  // a horizontal plane (zeta = 0 everywhere)
-  explicit ChuteProfile(std::vector<ChuteSegment> segments);
+  // segments in order from x = x_start downslope
+  explicit ChuteProfile(std::vector<ChuteSegment> segments, double x_start = 0.0);
 
   double zeta(double x) const;
   double kappa(double x) const;
@@ -33,11 +34,14 @@ class ChuteProfile {
   // Unit vectors of the local slope frame in physical space: downslope and bed normal.
   std::array<double, 3> downslope(double x) const;
   const std::vector<ChuteSegment>& segments() const { return segments_; }
+  double x_start() const { return origin_; }
 
  private:
+  double local_x(double x) const { return x - origin_; }
   int segment_of(double x) const;
   std::vector<ChuteSegment> segments_;
   std::vector<double> x_start_, X_start_, Z_start_;
+  double origin_ = 0.0;
 };
 
 }  // namespace granfv

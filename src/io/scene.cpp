@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -168,9 +169,16 @@ BoundarySpec Scene::boundary_for(const std::string& mesh_name, const std::string
 }
 
 Scene read_scene(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "cannot open the scene file");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return read_scene_text(text, path);
+}
+
+Scene read_scene_text(const std::string& text, const std::string& path) {
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
     s << "line " << e.source().begin.line;
@@ -204,7 +212,8 @@ Scene read_scene(const std::string& path) {
   }
 
   // [chute]: a list of segments; absent means a horizontal plane
-  Section chute(path, "chute", sub(path, root, "chute", false), {"segments"});
+  Section chute(path, "chute", sub(path, root, "chute", false), {"segments", "x_start"});
+  sc.chute_x_start = chute.number_or("x_start", 0.0, -INFINITY, INFINITY, " m");
   if (const toml::array* segs = chute.array("segments")) {
     int i = 0;
     for (const auto& item : *segs) {
@@ -227,17 +236,45 @@ Scene read_scene(const std::string& path) {
 
   // [model]
   Section model(path, "model", sub(path, root, "model", true),
-                {"kind", "basal_friction_angle", "gravity", "earth_pressure_coefficient"});
-  sc.model = model.string("kind", {"dry"});
-  sc.dry.basal_friction_angle = model.number("basal_friction_angle", 0.0, 90.0, " degrees", nullptr, true) * deg;
-  sc.dry.gravity = model.number_or("gravity", 9.81, 0.0, 1000.0, " m/s^2");
-  sc.dry.earth_pressure_coefficient = model.number_or("earth_pressure_coefficient", 1.0, 1.0, 1.0, " (only K = 1 is implemented)");
+                {"kind", "basal_friction_angle", "gravity", "earth_pressure_coefficient", "solid_density", "fluid_density",
+                 "critical_solid_fraction", "permeability", "fluid_viscosity", "drag_coefficient", "dilatancy_k1",
+                 "dilatancy_k2"});
+  sc.model = model.string("kind", {"dry", "mixture"});
+  const double delta = model.number("basal_friction_angle", 0.0, 90.0, " degrees", nullptr, true) * deg;
+  const double gravity = model.number_or("gravity", 9.81, 0.0, 1000.0, " m/s^2");
+  const std::set<std::string> mixture_keys = {"solid_density", "fluid_density", "critical_solid_fraction", "permeability",
+                                              "fluid_viscosity", "drag_coefficient", "dilatancy_k1", "dilatancy_k2"};
+  if (sc.model == "dry") {
+    for (const auto& k : mixture_keys)
+      if (model.has(k)) model.fail(k, "is a mixture parameter; the dry model (kind = \"dry\") takes none");
+    sc.dry.basal_friction_angle = delta;
+    sc.dry.gravity = gravity;
+    sc.dry.earth_pressure_coefficient =
+        model.number_or("earth_pressure_coefficient", 1.0, 1.0, 1.0, " (only K = 1 is implemented)");
+  } else {
+    auto& mx = sc.mixture;
+    mx.basal_friction_angle = delta;
+    mx.gravity = gravity;
+    mx.solid_density = model.number("solid_density", 1e-9, INFINITY, " kg/m^3");
+    mx.fluid_density = model.number("fluid_density", 0.0, INFINITY, " kg/m^3");
+    if (mx.fluid_density >= mx.solid_density)
+      model.fail("fluid_density", "must be below solid_density (grains heavier than the fluid)");
+    mx.critical_solid_fraction = model.number("critical_solid_fraction", 0.0, 1.0, "", nullptr, true);
+    if (!(mx.critical_solid_fraction > 0)) model.fail("critical_solid_fraction", "expected a number in (0, 1)");
+    mx.permeability = model.number("permeability", 1e-20, 1.0, " m^2");
+    mx.fluid_viscosity = model.number("fluid_viscosity", 0.0, INFINITY, " Pa s");
+    mx.drag_coefficient = model.number("drag_coefficient", 0.0, INFINITY, " N s/m^3");
+    mx.dilatancy_k1 = model.number("dilatancy_k1", 0.0, INFINITY, "");
+    mx.dilatancy_k2 = model.number("dilatancy_k2", 0.0, INFINITY, "");
+    if (model.has("earth_pressure_coefficient")) model.fail("earth_pressure_coefficient", "is not a mixture parameter");
+  }
 
   // [initial]
   Section init(path, "initial", sub(path, root, "initial", true),
-               {"kind", "center", "radius", "offset", "x0", "depth_left", "depth_right", "level", "depth", "velocity"});
+               {"kind", "center", "radius", "offset", "x0", "depth_left", "depth_right", "level", "depth", "velocity",
+                "points", "solid_fraction"});
   auto& ic = sc.initial;
-  ic.kind = init.string("kind", {"spherical_cap", "dam_break", "lake", "uniform"});
+  ic.kind = init.string("kind", {"spherical_cap", "dam_break", "lake", "uniform", "profile"});
   if (ic.kind == "spherical_cap") {
     const auto c = init.numbers("center", 2);
     if (c.empty()) init.fail("center", "missing (expected [x0, y0] in m)");
@@ -251,12 +288,31 @@ Scene read_scene(const std::string& path) {
     ic.depth_right = init.number("depth_right", 0.0, INFINITY, " m");
   } else if (ic.kind == "lake") {
     ic.level = init.number("level", -INFINITY, INFINITY, " m");
+  } else if (ic.kind == "profile") {
+    const toml::array* pts = init.array("points");
+    if (!pts) init.fail("points", "missing (expected [[x, h], ...] with x increasing)");
+    for (const auto& item : *pts) {
+      const toml::array* xy = item.as_array();
+      if (!xy || xy->size() != 2 || !(*xy)[0].value<double>() || !(*xy)[1].value<double>())
+        init.fail("points", "expected [[x, h], ...] pairs of numbers" + line_of(item));
+      const double x = *(*xy)[0].value<double>(), h = *(*xy)[1].value<double>();
+      if (h < 0) init.fail("points", "depths must be >= 0" + line_of(item));
+      if (!ic.profile.empty() && x < ic.profile.back()[0]) init.fail("points", "x must increase" + line_of(item));
+      ic.profile.push_back({x, h});
+    }
+    if (ic.profile.size() < 2) init.fail("points", "expected at least two points");
   } else {
     ic.depth = init.number("depth", 0.0, INFINITY, " m");
   }
   if (init.has("velocity")) {
     const auto v = init.numbers("velocity", 2);
     ic.velocity = {v[0], v[1]};
+  }
+  if (sc.model == "mixture") {
+    ic.solid_fraction = init.number("solid_fraction", 0.0, 1.0, "", nullptr, true);
+    if (!(ic.solid_fraction > 0)) init.fail("solid_fraction", "expected a number in (0, 1), found 0");
+  } else if (init.has("solid_fraction")) {
+    init.fail("solid_fraction", "is for the mixture model only");
   }
 
   // [boundaries]: mesh name = "wall" | "outflow" | { kind = "inflow", depth = .., velocity = [..] }
@@ -271,13 +327,14 @@ Scene read_scene(const std::string& path) {
                            "expected \"wall\", \"outflow\" or an inflow table, found \"" + k + "\"" + line_of(node));
         spec.kind = kind_of(k);
       } else if (node.is_table()) {
-        Section s(path, "boundaries." + name, node.as_table(), {"kind", "depth", "velocity"});
+        Section s(path, "boundaries." + name, node.as_table(), {"kind", "depth", "velocity", "solid_fraction"});
         spec.kind = kind_of(s.string("kind", {"wall", "outflow", "inflow"}));
         if (spec.kind == BoundaryKind::inflow) {
           spec.depth = s.number("depth", 0.0, INFINITY, " m");
           const auto v = s.numbers("velocity", 2);
           if (v.empty()) s.fail("velocity", "missing (expected [u, v] in m/s)");
           spec.velocity = {v[0], v[1]};
+          spec.solid_fraction = s.number_or("solid_fraction", 0.0, 0.0, 1.0);
         }
       } else {
         throw InputError(path, "[boundaries] " + name, "expected a string or a table, found " + describe(node) + line_of(node));

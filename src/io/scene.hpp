@@ -10,6 +10,7 @@
 #include "chute/profile.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "models/dry.hpp"
+#include "models/mixture.hpp"
 #include "scheme/options.hpp"
 #include "solver/solver.hpp"
 
@@ -23,12 +24,15 @@ struct InitialCondition {
   double level = 0;                      // lake: surface w = h + b
   double depth = 0;                      // uniform
   std::array<double, 2> velocity{};      // initial velocity where there is material
+  std::vector<std::array<double, 2>> profile;  // profile: (x, h) points, h piecewise linear in x
+  double solid_fraction = 0.0;           // mixture: phi_s of the released material
 };
 
 struct BoundarySpec {
   BoundaryKind kind = BoundaryKind::wall;
   double depth = 0;
   std::array<double, 2> velocity{};
+  double solid_fraction = 0;
 };
 
 struct Probe {
@@ -44,9 +48,11 @@ struct Scene {
   GeoParameters geo_parameters;
   // chute
   std::vector<ChuteSegment> chute;
+  double chute_x_start = 0.0;  // x where the first segment begins
   // model
-  std::string model = "dry";
+  std::string model = "dry";  // dry | mixture
   DryModel::Parameters dry;
+  MixtureModel::Parameters mixture;
   InitialCondition initial;
   std::map<std::string, BoundarySpec> boundaries;  // mesh name -> kind (wall, outflow, inflow map to themselves)
   // time
@@ -68,5 +74,7 @@ struct Scene {
 };
 
 Scene read_scene(const std::string& path);
+// The same from text already read; path names it in messages and anchors relative paths.
+Scene read_scene_text(const std::string& text, const std::string& path);
 
 }  // namespace granfv

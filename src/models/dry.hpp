@@ -5,6 +5,7 @@
 // The bed term is discretised by the scheme (well-balanced); the Coulomb term is applied as an
 // implicit projection (Mangeney-Castelnau et al. 2003) in implicit_step.
 #pragma once
+#include <array>
 #include <cmath>
 
 #include "chute/profile.hpp"
@@ -34,7 +35,12 @@ struct DryModel {
   static constexpr int momentum_x = HU, momentum_y = HV;
   // Mass per unit area of the momentum equations (h for the dry model: densities cancel).
   static double inertial_mass(const double* U) { return U[H]; }
-  static double inertial_mass_prim(const double* P) { return P[0]; }
+  static double mass_of_prim(const double* P) { return P[0]; }
+  static constexpr int fraction_component = -1;  // no transported mass fraction
+  // model fields for the outputs: none beyond h and the velocity
+  static constexpr int n_outputs = 0;
+  static constexpr std::array<const char*, 0> output_names{};
+  void outputs(const double*, const SlopeGeometry&, double*) const {}
 
   // primitive (h, u, v) -> conserved
   static void conserved(const double* P, double* U) {

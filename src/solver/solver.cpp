@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "models/dry.hpp"
+#include "models/mixture.hpp"
 #include "scheme/central_upwind.hpp"
 #include "scheme/limiter.hpp"
 #include "scheme/wet_dry.hpp"
@@ -336,7 +337,7 @@ void Solver<Model>::reconstruct() {
 }
 
 template <class Model>
-double Solver<Model>::compute_fluxes() {
+double Solver<Model>::compute_fluxes(const double* U) {
   const int ne = mesh_.n_edges;
   const int ngp = ngp_;
   double dt = INFINITY;
@@ -357,6 +358,22 @@ double Solver<Model>::compute_fluxes() {
       double Hg[NC];
       speed = std::max(speed, central_upwind_flux(model_, PL, PR, nx, ny, gp_cos_[e * ngp + g], options_.rest_preserving, Hg));
       for (int v = 0; v < NC; ++v) H[v] += gauss_w_[g] * Hg[v];
+    }
+    if constexpr (Model::fraction_component >= 0) {
+      // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor cell's
+      // value (Larrouturou 1991): Y stays within its neighbours' range, so 0 <= Y <= 1 exactly
+      constexpr int f = Model::fraction_component;
+      const int donor = H[0] >= 0.0 ? mesh_.edge_cells[e][0] : mesh_.edge_cells[e][1];
+      double Y;
+      if (donor >= 0) {
+        const double m = U[donor];
+        Y = m > 0.0 ? U[static_cast<std::size_t>(f) * mesh_.n_cells + donor] / m : 0.0;
+      } else {  // inflow through the boundary: the prescribed state's fraction
+        double Ug[NC];
+        model_.conserved(conditions_[mesh_.edge_boundary[e]].inflow.data(), Ug);
+        Y = Ug[0] > 0.0 ? Ug[f] / Ug[0] : 0.0;
+      }
+      H[f] = H[0] * Y;
     }
     for (int v = 0; v < NC; ++v) flux_[static_cast<std::size_t>(e) * NC + v] = H[v];
     if (speed > 0.0) {
@@ -488,7 +505,7 @@ double Solver<Model>::step(double dt_max) {
     { PhaseClock clock(times.seconds[0]); compute_primitives(U_.data()); }
     { PhaseClock clock(times.seconds[1]); reconstruct(); }
     double dt_cfl;
-    { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(); }
+    { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(U_.data()); }
     if (stage == 0) {
       dt = std::min(dt_cfl, dt_max);
       if (!(dt > 0.0) || !std::isfinite(dt)) {
@@ -524,5 +541,6 @@ void Solver<Model>::restore_previous() {
 }
 
 template class Solver<DryModel>;
+template class Solver<MixtureModel>;
 
 }  // namespace granfv

@@ -69,7 +69,7 @@ class Solver {
   Velocity velocity(const double* U, int c) const;
   void compute_primitives(const double* U);
   void reconstruct();
-  double compute_fluxes();
+  double compute_fluxes(const double* U);
   void compute_drain_factors(const double* U, double dt);
   void update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
   void ghost(const double* P, int e, double* G) const;

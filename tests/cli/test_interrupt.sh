@@ -16,7 +16,11 @@ no() { failed=$((failed + 1)); echo "FAIL $*"; }
 
 "$granfv" run "$work/scene.toml" --out "$work/int" --quiet > "$work/int.log" 2>&1 &
 pid=$!
-sleep 2
+# wait until it is stepping (the handler is installed before the first step)
+for _ in $(seq 600); do
+  [ "$(wc -l < "$work/int/cap_on_plain_chute_diagnostics.csv" 2> /dev/null || echo 0)" -ge 5 ] && break
+  sleep 0.1
+done
 kill -INT $pid
 wait $pid
 code=$?

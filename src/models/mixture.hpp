@@ -1,0 +1,204 @@
+// Saturated grain–fluid mixture with granular dilatancy and pore-fluid pressure feedback
+// (paper eqs. 15–24; SPEC §3.2). Physics only.
+//   U = (m, m_s, m u, m v), m = rho h, m_s = rho_s h (partial densities rho_s = rho_s~ phi,
+//   rho_f = rho_f~ (1 - phi), rho = rho_s + rho_f); h = m_s/rho_s~ + (m - m_s)/rho_f~.
+//   F·n = (m u_n, m_s u_n, m u u_n + p n_x, m v u_n + p n_y), p = rho g cos(zeta) h²/2.
+//   Wave speeds u_n, u_n ± sqrt(g cos zeta h), as for the dry model.
+// Closures (c = cos zeta, |u| the speed):
+//   basal shear rate gdot = 3|u|/h; tan psi = k1 (phi - phi_eq), phi_eq = phi_c - k2 mu_f gdot / sigma_e
+//   [reading: mu_f in eq. 23, as I_v = mu_f gdot / T_e of eq. 9 needs]; sigma_e = rho g h c - p_bed;
+//   p_bed = rho_f~ g h c - (mu_f h²/(2k)) gdot tan psi. With A = (rho - rho_f~) g h c and
+//   E = mu_f h² gdot/(2k), T = tan psi solves E T² + (A - D E) T - (D A + K) = 0, D = k1 (phi - phi_c),
+//   K = k1 k2 mu_f gdot: solved exactly (the root with sigma_e >= 0; sigma_e = 0 is full liquefaction).
+//   mu_s = tan(delta + psi), delta + psi clamped to [0, 89] degrees;
+//   N = max(0, sigma_e + (rho_s~ - rho_f~) kappa h phi u²);
+//   s_s = -(rho_s rho_f~ / rho) 3|u| tan psi [reading: eq. 20 prints u; h gdot = 3|u| gives the speed];
+//   s_x = rho g h sin zeta - (u/|u|) mu_s N - k_fb (1 - phi) u - rho g h c db/dx, and the y analogue.
+// The bed term is discretised by the scheme; drag, Coulomb friction and the dilatancy source are
+// the implicit step.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "chute/profile.hpp"
+
+namespace granfv {
+
+struct MixtureClosure {  // the coupled basal closure at one state
+  double shear_rate = 0, tan_psi = 0, phi_eq = 0, effective_stress = 0, pore_pressure = 0, friction = 0;
+};
+
+struct MixtureModel {
+  static constexpr int n_cons = 4;  // m, m_s, m u, m v
+  static constexpr int n_prim = 4;  // h, u, v, phi
+  enum Cons { M = 0, MS = 1, MU = 2, MV = 3 };
+  static constexpr const char* name = "mixture";
+  static constexpr int momentum_x = MU, momentum_y = MV;
+  // m_s = Y m is carried by the mass flux with the donor cell's mass fraction Y (a transported
+  // fraction of component 0): 0 <= Y <= 1, hence 0 <= phi <= 1, is kept exactly.
+  static constexpr int fraction_component = MS;
+
+  struct Parameters {
+    double gravity = 9.81;
+    double basal_friction_angle = 0.0;  // delta [rad]
+    double solid_density = 2700;        // rho_s~ [kg/m³]
+    double fluid_density = 1100;        // rho_f~ [kg/m³]
+    double critical_solid_fraction = 0.64;  // phi_c
+    double permeability = 1e-8;         // k [m²]
+    double fluid_viscosity = 0.01;      // mu_f [Pa s]
+    double drag_coefficient = 50;       // k_fb [N s/m³]
+    double dilatancy_k1 = 0.0;          // k1
+    double dilatancy_k2 = 0.0;          // k2
+  };
+  Parameters param;
+
+  MixtureModel() = default;
+  explicit MixtureModel(Parameters p) : param(p) {}
+
+  double density(double phi) const { return param.solid_density * phi + param.fluid_density * (1.0 - phi); }
+
+  double depth(const double* U) const {
+    const double fluid = U[M] - U[MS];
+    return U[MS] / param.solid_density + (fluid > 0.0 && param.fluid_density > 0.0 ? fluid / param.fluid_density : 0.0);
+  }
+  double inertial_mass(const double* U) const { return U[M]; }
+  double mass_of_prim(const double* P) const { return density(P[3]) * P[0]; }
+
+  void conserved(const double* P, double* U) const {
+    const double m = density(P[3]) * P[0];
+    U[M] = m;
+    U[MS] = param.solid_density * P[3] * P[0];
+    U[MU] = m * P[1];
+    U[MV] = m * P[2];
+  }
+  void primitive(const double* U, double u, double v, double* P) const {
+    const double h = depth(U);
+    P[0] = h;
+    P[1] = u;
+    P[2] = v;
+    P[3] = h > 0.0 ? std::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0) : 0.0;
+  }
+
+  double pressure(const double* P, double cos_zeta) const {
+    return 0.5 * density(P[3]) * param.gravity * cos_zeta * P[0] * P[0];
+  }
+  double weight(const double* P, double cos_zeta) const { return density(P[3]) * param.gravity * cos_zeta * P[0]; }
+  double celerity(const double* P, double cos_zeta) const { return std::sqrt(param.gravity * cos_zeta * P[0]); }
+
+  void flux(const double* P, double nx, double ny, double cos_zeta, double* F) const {
+    const double un = P[1] * nx + P[2] * ny;
+    const double m = density(P[3]) * P[0];
+    const double p = pressure(P, cos_zeta);
+    F[M] = m * un;
+    F[MS] = param.solid_density * P[3] * P[0] * un;
+    F[MU] = m * P[1] * un + p * nx;
+    F[MV] = m * P[2] * un + p * ny;
+  }
+
+  void explicit_source(const double* U, const SlopeGeometry& s, double* S) const {
+    S[M] = S[MS] = S[MV] = 0.0;
+    S[MU] = param.gravity * s.sin_zeta * U[M];
+  }
+
+  // The coupled closure for depth h, speed |u|, solid fraction phi (SPEC §3.2).
+  MixtureClosure closure(double h, double speed, double phi, double cos_zeta) const {
+    MixtureClosure c;
+    if (!(h > 0.0)) return c;
+    const auto& p = param;
+    const double rho = density(phi);
+    const double g_c = p.gravity * cos_zeta;
+    c.shear_rate = 3.0 * speed / h;
+    const double A = (rho - p.fluid_density) * g_c * h;
+    const double E = p.fluid_viscosity * h * h * c.shear_rate / (2.0 * p.permeability);
+    const double D = p.dilatancy_k1 * (phi - p.critical_solid_fraction);
+    const double K = p.dilatancy_k1 * p.dilatancy_k2 * p.fluid_viscosity * c.shear_rate;
+    // T = tan psi: E T² + (A - D E) T - (D A + K) = 0, root with sigma_e = A + E T >= 0; the
+    // discriminant (A + D E)² + 4 E K is never negative and the larger root is that one.
+    const double b = A - D * E, q = D * A + K;
+    if (E <= 1e-300 * std::max(1.0, std::abs(b))) {  // at rest: linear
+      c.tan_psi = A > 0.0 ? q / A : 0.0;
+      c.effective_stress = std::max(0.0, A);
+    } else {
+      const double s = A + D * E;
+      const double root = std::sqrt(s * s + 4.0 * E * K);
+      // larger root of E T² + b T - q = 0 without cancellation
+      c.tan_psi = b >= 0.0 ? 2.0 * q / (b + root) : (root - b) / (2.0 * E);
+      // sigma_e = (s + root)/2, without cancellation when s < 0
+      c.effective_stress = s >= 0.0 ? 0.5 * (s + root) : (root > -s ? 2.0 * E * K / (root - s) : 0.0);
+    }
+    c.pore_pressure = rho * g_c * h - c.effective_stress;
+    c.phi_eq = c.effective_stress > 0.0 ? p.critical_solid_fraction - p.dilatancy_k2 * p.fluid_viscosity * c.shear_rate / c.effective_stress
+                                        : (K > 0.0 ? -INFINITY : p.critical_solid_fraction);
+    const double angle = std::clamp(p.basal_friction_angle + std::atan(c.tan_psi), 0.0, 89.0 * M_PI / 180.0);
+    c.friction = std::tan(angle);
+    return c;
+  }
+
+  // Implicit step over tau: the dilatancy source on m_s (relaxing phi towards phi_eq, never
+  // past it, and within (0, 1)), the linear drag k_fb (1 - phi) u (implicit), then Coulomb
+  // friction as the projection q = 0 if |q*| <= tau mu_s N, else q* (1 - tau mu_s N / |q*|).
+  void implicit_step(double* U, double, const SlopeGeometry& s, double tau) const {
+    const double m = U[M];
+    if (!(m > 0.0)) {
+      U[MU] = U[MV] = 0.0;
+      return;
+    }
+    const double h = depth(U);
+    const double phi = std::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0);
+    const double u = U[MU] / m, v = U[MV] / m, speed = std::sqrt(u * u + v * v);
+    const MixtureClosure c = closure(h, speed, phi, s.cos_zeta);
+    // dilatancy: d m_s/dt = -(rho_s rho_f~ / rho) 3 |u| tan psi
+    if (param.dilatancy_k1 != 0.0 && speed > 0.0) {
+      const double rho = density(phi);
+      const double rate = -(param.solid_density * phi * param.fluid_density / rho) * 3.0 * speed * c.tan_psi;
+      double ms = U[MS] + tau * rate;
+      double phi_new = solid_fraction(m, ms);
+      const double target = std::clamp(c.phi_eq, 1e-3, 1.0 - 1e-3);
+      if ((c.tan_psi > 0.0 && phi_new < target) || (c.tan_psi < 0.0 && phi_new > target)) phi_new = target;
+      phi_new = std::clamp(phi_new, 1e-3, 1.0 - 1e-3);
+      if ((c.tan_psi > 0.0 && phi_new > phi) || (c.tan_psi < 0.0 && phi_new < phi)) phi_new = phi;  // never the wrong way
+      ms = m * param.solid_density * phi_new / density(phi_new);
+      U[MS] = ms;
+    }
+    // drag, implicit: q = q* / (1 + tau k_fb (1 - phi) / m)
+    const double drag = 1.0 / (1.0 + tau * param.drag_coefficient * (1.0 - phi) / m);
+    U[MU] *= drag;
+    U[MV] *= drag;
+    // Coulomb friction
+    const double normal = std::max(0.0, c.effective_stress + (param.solid_density - param.fluid_density) * s.kappa * h * phi * u * u);
+    const double impulse = tau * c.friction * normal;
+    const double q = std::sqrt(U[MU] * U[MU] + U[MV] * U[MV]);
+    if (q <= impulse) {
+      U[MU] = U[MV] = 0.0;
+    } else {
+      const double f = 1.0 - impulse / q;
+      U[MU] *= f;
+      U[MV] *= f;
+    }
+  }
+
+  // model fields for the outputs (SPEC §3.2): lambda = p_bed / (rho g h c) (0: depleted pore
+  // pressure, 1: full liquefaction)
+  static constexpr int n_outputs = 5;
+  static constexpr std::array<const char*, 5> output_names{"phi_s", "p_bed", "lambda", "rho", "tan_psi"};
+  void outputs(const double* P, const SlopeGeometry& s, double* out) const {
+    const double h = P[0], phi = P[3];
+    const MixtureClosure c = closure(h, std::hypot(P[1], P[2]), phi, s.cos_zeta);
+    const double lithostatic = density(phi) * param.gravity * s.cos_zeta * h;
+    out[0] = h > 0.0 ? phi : 0.0;
+    out[1] = c.pore_pressure;
+    out[2] = lithostatic > 0.0 ? c.pore_pressure / lithostatic : 0.0;
+    out[3] = h > 0.0 ? density(phi) : 0.0;
+    out[4] = c.tan_psi;
+  }
+
+  // phi from the mixture mass m and the solid mass m_s: phi = m_s / (rho_s~ h).
+  double solid_fraction(double m, double ms) const {
+    const double fluid = std::max(0.0, m - ms);
+    const double h = ms / param.solid_density + (param.fluid_density > 0.0 ? fluid / param.fluid_density : 0.0);
+    return h > 0.0 ? ms / (param.solid_density * h) : 0.0;
+  }
+};
+
+}  // namespace granfv
