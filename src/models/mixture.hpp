@@ -123,7 +123,7 @@ struct MixtureModel {
       const double s = A + D * E;
       const double root = std::sqrt(s * s + 4.0 * E * K);
       // larger root of E T² + b T - q = 0 without cancellation
-      c.tan_psi = b >= 0.0 ? 2.0 * q / (b + root) : (root - b) / (2.0 * E);
+      c.tan_psi = b >= 0.0 ? (b + root > 0.0 ? 2.0 * q / (b + root) : 0.0) : (root - b) / (2.0 * E);
       // sigma_e = (s + root)/2, without cancellation when s < 0
       c.effective_stress = s >= 0.0 ? 0.5 * (s + root) : (root > -s ? 2.0 * E * K / (root - s) : 0.0);
     }

@@ -363,7 +363,9 @@ double Solver<Model>::compute_fluxes(const double* U) {
       // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor cell's
       // value (Larrouturou 1991): Y stays within its neighbours' range, so 0 <= Y <= 1 exactly
       constexpr int f = Model::fraction_component;
-      const int donor = H[0] >= 0.0 ? mesh_.edge_cells[e][0] : mesh_.edge_cells[e][1];
+      int donor = H[0] >= 0.0 ? mesh_.edge_cells[e][0] : mesh_.edge_cells[e][1];
+      // through a wall or an outflow boundary the ghost is a copy of the inside cell
+      if (donor < 0 && conditions_[mesh_.edge_boundary[e]].kind != BoundaryKind::inflow) donor = mesh_.edge_cells[e][0];
       double Y;
       if (donor >= 0) {
         const double m = U[donor];
@@ -405,11 +407,13 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
 }
 
 template <class Model>
-void Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
+double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
   const int n = mesh_.n_cells;
   const bool draining = options_.draining;
+  constexpr int f = Model::fraction_component >= 0 ? Model::fraction_component : 0;
   bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad)
+  double source = 0.0;
+#pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
   for (int c = 0; c < n; ++c) {
     double acc[NC] = {};
     for (int i = 0; i < 3; ++i) {
@@ -454,7 +458,9 @@ void Solver<Model>::update(const double* Ustage, const double* U0, double a0, do
           Uc[Model::momentum_x] = M * u;
         }
       }
+      const double before = Uc[f];
       model_.implicit_step(Uc, u, slope_[c], (1.0 - a0) * dt);
+      if constexpr (Model::fraction_component >= 0) source += (Uc[f] - before) * mesh_.area[c];
     }
     for (int v = 0; v < NC; ++v) {
       Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
@@ -475,6 +481,7 @@ void Solver<Model>::update(const double* Ustage, const double* U0, double a0, do
       }
     }
   }
+  return source;
 }
 
 template <class Model>
@@ -499,7 +506,10 @@ double Solver<Model>::step(double dt_max) {
   // weight of each stage's Euler increment in the final state (for the boundary outflow)
   static constexpr double w_rk2[2] = {0.5, 0.5};
   static constexpr double w_rk3[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
-  double outflow = 0.0;
+  double outflow = 0.0, source = 0.0;
+  // weight of each stage's implicit change in the final state: later stages keep (1 - a0) of it
+  static constexpr double s_rk2[2] = {0.5, 1.0};
+  static constexpr double s_rk3[3] = {1.0 / 6.0, 2.0 / 3.0, 1.0};
   double dt = 0.0;
   for (int stage = 0; stage < stages; ++stage) {
     { PhaseClock clock(times.seconds[0]); compute_primitives(U_.data()); }
@@ -519,10 +529,13 @@ double Solver<Model>::step(double dt_max) {
       if (options_.draining) compute_drain_factors(U_.data(), dt);
       const double a0 = stages == 1 ? 0.0 : stages == 2 ? a_rk2[stage] : a_rk3[stage];
       outflow += (stages == 1 ? 1.0 : stages == 2 ? w_rk2[stage] : w_rk3[stage]) * stage_outflow(dt);
-      update(U_.data(), U0_.data(), a0, dt, U_.data());
+      source += (stages == 1 ? 1.0 : stages == 2 ? s_rk2[stage] : s_rk3[stage]) *
+                update(U_.data(), U0_.data(), a0, dt, U_.data());
     }
   }
   boundary_outflow += outflow;
+  fraction_source += source;
+  last_source = source;
   last_outflow = outflow;
   last_dt = dt;
   time += dt;
@@ -536,6 +549,7 @@ void Solver<Model>::restore_previous() {
   U_ = U0_;
   time -= last_dt;
   boundary_outflow -= last_outflow;
+  fraction_source -= last_source;
   --steps;
   cell_steps -= mesh_.n_cells;
 }

@@ -61,6 +61,9 @@ class Solver {
   long steps = 0;
   double boundary_outflow = 0.0;  // total of the first conserved quantity that left through the boundary
   double last_dt = 0.0, last_outflow = 0.0;
+  // the integral of the implicit source of the transported fraction (the mixture's dilatancy
+  // source s_s over the area and time): m_s changes by this and by boundary fluxes only
+  double fraction_source = 0.0, last_source = 0.0;
   long cell_steps = 0;
   PhaseTimes times;
 
@@ -71,7 +74,8 @@ class Solver {
   void reconstruct();
   double compute_fluxes(const double* U);
   void compute_drain_factors(const double* U, double dt);
-  void update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
+  // returns the area integral of the implicit change of the transported fraction
+  double update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
   void ghost(const double* P, int e, double* G) const;
   [[noreturn]] void fail(int c, const std::string& what);
 

@@ -1,0 +1,123 @@
+// The mixture model's physics: the coupled closure, pore pressure from dilatancy, limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "models/mixture.hpp"
+#include "scheme/central_upwind.hpp"
+
+using namespace granfv;
+
+namespace {
+MixtureModel::Parameters table1(double k1 = 2.0, double k2 = 0.5) {
+  MixtureModel::Parameters p;  // paper Table 1
+  p.basal_friction_angle = 40.7 * M_PI / 180;
+  p.solid_density = 2700, p.fluid_density = 1100, p.critical_solid_fraction = 0.64;
+  p.permeability = 1e-8, p.fluid_viscosity = 0.01, p.drag_coefficient = 50;
+  p.dilatancy_k1 = k1, p.dilatancy_k2 = k2;
+  return p;
+}
+}  // namespace
+
+TEST(MixtureClosure, RootSolvesTheCoupledEquationWithNonNegativeEffectiveStress) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> depth(1e-4, 2.0), speed(0.0, 20.0), phi(0.3, 0.75), lk(-12, -4), kk(0, 5), cz(0.1, 1.0);
+  for (int i = 0; i < 20000; ++i) {
+    auto p = table1(kk(rng), kk(rng) / 5);
+    p.permeability = std::pow(10.0, lk(rng));
+    const MixtureModel model(p);
+    const double h = depth(rng), u = speed(rng), f = phi(rng), c = cz(rng);
+    const MixtureClosure cl = model.closure(h, u, f, c);
+    // the definitions, each checked: sigma_e = rho g h c - p_bed, p_bed = rho_f g h c - E tan psi,
+    // tan psi = k1 (phi - phi_eq) with phi_eq = phi_c - k2 mu_f gdot / sigma_e
+    const double rho = model.density(f), gc = 9.81 * c;
+    const double E = p.fluid_viscosity * h * h * cl.shear_rate / (2 * p.permeability);
+    const double A = (rho - p.fluid_density) * gc * h;
+    ASSERT_GE(cl.effective_stress, 0.0);
+    EXPECT_NEAR(cl.effective_stress, rho * gc * h - cl.pore_pressure, 1e-12 * rho * gc * h);
+    const double D = p.dilatancy_k1 * (f - p.critical_solid_fraction);
+    const double K = p.dilatancy_k1 * p.dilatancy_k2 * p.fluid_viscosity * cl.shear_rate;
+    const double T = cl.tan_psi;
+    const double residual = E * T * T + (A - D * E) * T - (D * A + K);
+    const double scale = std::abs(E * T * T) + std::abs((A - D * E) * T) + std::abs(D * A) + K + 1e-300;
+    EXPECT_LT(std::abs(residual) / scale, 1e-12) << "h " << h << " u " << u << " phi " << f;
+    if (cl.effective_stress > 1e-9 * A) {
+      EXPECT_NEAR(cl.effective_stress, A + E * T, 1e-9 * (A + std::abs(E * T)));
+      EXPECT_NEAR(T, p.dilatancy_k1 * (f - cl.phi_eq), 1e-9 * (1 + std::abs(T)));
+    }
+  }
+}
+
+TEST(MixtureClosure, ShearedLooseLayerRaisesPorePressureAndDenseLowersIt) {
+  const MixtureModel model(table1());
+  const double h = 0.2, u = 5.0, c = std::cos(31 * M_PI / 180);
+  const double hydrostatic = 1100 * 9.81 * c * h;
+  const auto loose = model.closure(h, u, 0.55, c);
+  const auto dense = model.closure(h, u, 0.70, c);
+  EXPECT_GT(loose.pore_pressure, hydrostatic * 1.1);
+  EXPECT_LT(loose.tan_psi, 0.0);  // contracting
+  EXPECT_LT(dense.pore_pressure, hydrostatic * 0.9);
+  EXPECT_GT(dense.tan_psi, 0.0);  // dilating
+  // at rest the pore pressure is hydrostatic
+  EXPECT_NEAR(model.closure(h, 0.0, 0.55, c).pore_pressure, hydrostatic, 1e-9 * hydrostatic);
+  // the basal friction follows delta + psi
+  EXPECT_LT(loose.friction, std::tan(40.7 * M_PI / 180));
+  EXPECT_GT(dense.friction, std::tan(40.7 * M_PI / 180));
+}
+
+TEST(MixtureClosure, EqualDensitiesCarryNoLoad) {
+  auto p = table1(0.0, 0.0);
+  p.fluid_density = p.solid_density;
+  const MixtureModel model(p);
+  for (double u : {0.0, 1.0, 10.0}) {
+    const auto cl = model.closure(0.3, u, 0.6, 0.9);
+    EXPECT_EQ(cl.effective_stress, 0.0);
+    double P[4] = {0.3, u, 0.0, 0.6}, out[5];
+    model.outputs(P, SlopeGeometry{0.0, 0.9, 0.0}, out);
+    EXPECT_NEAR(out[2], 1.0, 1e-14);  // lambda: full liquefaction
+  }
+}
+
+TEST(MixtureModel, FluxConsistentConservativeAndRoundTrip) {
+  const MixtureModel model(table1());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> depth(0, 0.5), speed(-3, 3), phi(0.4, 0.7), angle(0, 2 * M_PI);
+  for (int i = 0; i < 1000; ++i) {
+    double PL[4] = {depth(rng), speed(rng), speed(rng), phi(rng)}, PR[4] = {depth(rng), speed(rng), speed(rng), phi(rng)};
+    const double a = angle(rng), nx = std::cos(a), ny = std::sin(a);
+    double H[4], F[4], H1[4], H2[4];
+    central_upwind_flux(model, PL, PL, nx, ny, 0.8, true, H);
+    model.flux(PL, nx, ny, 0.8, F);
+    for (int v = 0; v < 4; ++v) EXPECT_NEAR(H[v], F[v], 1e-11 * (1 + std::abs(F[v])));
+    central_upwind_flux(model, PL, PR, nx, ny, 0.8, true, H1);
+    central_upwind_flux(model, PR, PL, -nx, -ny, 0.8, true, H2);
+    for (int v = 0; v < 4; ++v) EXPECT_NEAR(H1[v], -H2[v], 1e-11 * (1 + std::abs(H1[v])));
+    double U[4], Q[4];
+    model.conserved(PL, U);
+    model.primitive(U, PL[1], PL[2], Q);
+    EXPECT_NEAR(Q[0], PL[0], 1e-14);
+    if (PL[0] > 1e-6) EXPECT_NEAR(Q[3], PL[3], 1e-12);
+  }
+}
+
+TEST(MixtureModel, DilatancyRelaxesTowardsEquilibriumWithinBounds) {
+  const MixtureModel model(table1(5.0, 1.0));
+  const SlopeGeometry s{std::sin(0.5), std::cos(0.5), 0.0};
+  for (double phi0 : {0.45, 0.60, 0.63, 0.70, 0.80}) {
+    double P[4] = {0.2, 4.0, 0.0, phi0}, U[4];
+    model.conserved(P, U);
+    const double m = U[0];
+    for (int k = 0; k < 2000; ++k) {
+      U[2] = m * 4.0;  // keep shearing
+      model.implicit_step(U, 4.0, s, 1e-3);
+      const double phi = model.solid_fraction(U[0], U[1]);
+      ASSERT_GT(phi, 0.0);
+      ASSERT_LT(phi, 1.0);
+      ASSERT_EQ(U[0], m);  // the mixture mass does not change
+    }
+    const double phi = model.solid_fraction(U[0], U[1]);
+    const auto cl = model.closure(model.depth(U), 4.0, phi, s.cos_zeta);
+    EXPECT_NEAR(phi, cl.phi_eq, 1e-3) << phi0;  // at equilibrium tan psi = 0
+  }
+}

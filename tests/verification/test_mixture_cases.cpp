@@ -1,0 +1,113 @@
+// The mixture model through the solver: its limits (dry grains, shallow water with drag),
+// conservation of m, the dilatancy budget of m_s, and bounds on phi.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/simulation.hpp"
+#include "models/dry.hpp"
+#include "models/mixture.hpp"
+#include "solver/solver.hpp"
+#include "../unit/test_support.hpp"
+
+using namespace granfv;
+
+namespace {
+constexpr double deg = M_PI / 180;
+std::vector<BoundaryCondition> walls(const Mesh& m) {
+  return std::vector<BoundaryCondition>(m.boundary_names.size(), BoundaryCondition{BoundaryKind::wall, {}});
+}
+MixtureModel::Parameters table1() {
+  MixtureModel::Parameters p;
+  p.basal_friction_angle = 24 * deg;
+  p.solid_density = 2700, p.fluid_density = 1100, p.critical_solid_fraction = 0.64;
+  p.permeability = 1e-8, p.fluid_viscosity = 0.01, p.drag_coefficient = 50;
+  p.dilatancy_k1 = 2.0, p.dilatancy_k2 = 0.5;
+  return p;
+}
+const ChuteProfile incline({ChuteSegment{0.6, 40 * deg, 40 * deg}, ChuteSegment{0.3, 40 * deg, 0.0}, ChuteSegment{1.0, 0.0, 0.0}});
+}  // namespace
+
+TEST(MixtureLimits, WithoutFluidItReproducesTheDryModel) {
+  // rho_f~ = 0, k1 = 0, k_fb = 0, phi = 1: the mixture is the dry model times rho_s~
+  const Mesh mesh = test::rectangle(0, 1.9, -0.3, 0.3, 0.03);
+  DryModel::Parameters dp;
+  dp.basal_friction_angle = 24 * deg;
+  auto mp = table1();
+  mp.fluid_density = 0.0, mp.dilatancy_k1 = 0.0, mp.drag_coefficient = 0.0;
+  Solver<DryModel> dry(mesh, incline, DryModel(dp), SchemeOptions{}, walls(mesh));
+  Solver<MixtureModel> mix(mesh, incline, MixtureModel(mp), SchemeOptions{}, walls(mesh));
+  InitialCondition ic;
+  ic.kind = "spherical_cap";
+  ic.center = {0.3, 0.0}, ic.radius = 0.238, ic.offset = 0.178;
+  ic.solid_fraction = 1.0;
+  set_initial_state(dry, ic);
+  set_initial_state(mix, ic);
+  for (int k = 0; k < 300; ++k) {
+    const double dt = dry.step(1.0);
+    const double dt2 = mix.step(dt);
+    ASSERT_NEAR(dt2, dt, 1e-12 * dt) << "step " << k;
+  }
+  double diff = 0, hmax = 0;
+  for (int c = 0; c < mesh.n_cells; ++c) {
+    diff = std::max(diff, std::abs(mix.depth(c) - dry.depth(c)));
+    hmax = std::max(hmax, dry.depth(c));
+  }
+  EXPECT_GT(dry.time, 0.3);
+  EXPECT_LT(diff, 1e-10 * hmax);
+}
+
+TEST(MixtureLimits, EqualDensitiesGiveShallowWaterWithLinearDrag) {
+  // rho_s~ = rho_f~, k1 = 0: no grain load, no friction; a uniform layer on a 20 degree slope
+  // accelerates as m du/dt = m g sin(zeta) - k_fb (1 - phi) u (paper eq. 6):
+  // u(t) = u_inf + (u0 - u_inf) exp(-t/tau), tau = m / (k_fb (1 - phi)), u_inf = g sin(zeta) tau
+  const Mesh mesh = test::rectangle(0, 1, 0, 0.2, 0.05, nullptr, {"wall", "outflow", "wall", "outflow"});
+  auto mp = table1();
+  mp.fluid_density = mp.solid_density = 1500, mp.dilatancy_k1 = 0.0, mp.drag_coefficient = 400;
+  std::vector<BoundaryCondition> bc(mesh.boundary_names.size());
+  for (std::size_t i = 0; i < bc.size(); ++i)
+    bc[i].kind = mesh.boundary_names[i] == "outflow" ? BoundaryKind::outflow : BoundaryKind::wall;
+  const ChuteProfile slope({ChuteSegment{10.0, 20 * deg, 20 * deg}});
+  Solver<MixtureModel> s(mesh, slope, MixtureModel(mp), SchemeOptions{}, bc);
+  InitialCondition ic;
+  ic.kind = "uniform", ic.depth = 0.1, ic.velocity = {0.5, 0.0}, ic.solid_fraction = 0.6;
+  set_initial_state(s, ic);
+  while (s.time < 1.0) s.step(1.0 - s.time);
+  const double m = 1500 * 0.1, tau = m / (400 * 0.4), u_inf = 9.81 * std::sin(20 * deg) * tau;
+  const double exact = u_inf + (0.5 - u_inf) * std::exp(-1.0 / tau);
+  double P[4];
+  s.primitive(mesh.n_cells / 2, P);
+  EXPECT_NEAR(P[1], exact, 2e-3 * exact);  // implicit drag per stage: first order in dt
+  EXPECT_NEAR(P[0], 0.1, 1e-12);
+}
+
+TEST(MixtureConservation, MassExactSolidMassByTheDilatancyBudgetPhiBounded) {
+  const Mesh mesh = test::rectangle(0, 1.9, -0.3, 0.3, 0.03);
+  Solver<MixtureModel> s(mesh, incline, MixtureModel(table1()), SchemeOptions{}, walls(mesh));
+  InitialCondition ic;
+  ic.kind = "spherical_cap";
+  ic.center = {0.3, 0.0}, ic.radius = 0.238, ic.offset = 0.178;
+  ic.solid_fraction = 0.58;  // loose: contracts under shear
+  set_initial_state(s, ic);
+  auto total = [&](int v) {
+    double t = 0;
+    for (int c = 0; c < mesh.n_cells; ++c) t += s.cons(v)[c] * mesh.area[c];
+    return t;
+  };
+  const double m0 = total(0), ms0 = total(1);
+  double phi_min = 1, phi_max = 0;
+  while (s.time < 0.8) {
+    s.step(0.8 - s.time);
+    for (int c = 0; c < mesh.n_cells; ++c) {
+      if (s.cons(0)[c] <= 0) continue;
+      const double phi = s.model().solid_fraction(s.cons(0)[c], s.cons(1)[c]);
+      phi_min = std::min(phi_min, phi), phi_max = std::max(phi_max, phi);
+    }
+  }
+  EXPECT_LT(std::abs(total(0) - m0) / m0, 1e-12);
+  EXPECT_GT(std::abs(s.fraction_source), 1e-4 * ms0);  // dilatancy did act
+  EXPECT_LT(std::abs(total(1) - ms0 - s.fraction_source) / ms0, 1e-12);
+  EXPECT_GT(phi_min, 0.0);
+  EXPECT_LT(phi_max, 1.0);
+  EXPECT_GT(phi_max, 0.58);  // contraction raised phi somewhere
+}
