@@ -2,7 +2,7 @@
 //   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]...
 //   granfv info MSH
 //   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet]
-//   granfv bench [--cells N] [--steps N] [--threads N] [--order 1|2]
+//   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--json FILE]
 // Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM).
 #include <CLI/CLI.hpp>
 
@@ -24,6 +24,7 @@
 #include "mesh/gmsh_io.hpp"
 #include "mesh/mesh.hpp"
 #include "models/dry.hpp"
+#include "models/mixture.hpp"
 #include "solver/solver.hpp"
 
 using namespace granfv;
@@ -68,19 +69,34 @@ int command_info(const std::string& path) {
   return 2;
 }
 
-int command_bench(double cells_target, int steps, int order, const std::string& json) {
+template <class Model>
+Solver<Model> bench_solver(const Mesh& mesh, const ChuteProfile& chute, const SchemeOptions& opt);
+
+template <>
+Solver<DryModel> bench_solver(const Mesh& mesh, const ChuteProfile& chute, const SchemeOptions& opt) {
+  DryModel::Parameters p;
+  p.basal_friction_angle = 20.0 * M_PI / 180;
+  return Solver<DryModel>(mesh, chute, DryModel(p), opt, {BoundaryCondition{BoundaryKind::wall, {}}});
+}
+
+template <>
+Solver<MixtureModel> bench_solver(const Mesh& mesh, const ChuteProfile& chute, const SchemeOptions& opt) {
+  MixtureModel::Parameters p;  // paper Table 1, with dilatancy
+  p.basal_friction_angle = 20.0 * M_PI / 180;
+  p.dilatancy_k1 = 1.0, p.dilatancy_k2 = 0.5;
+  return Solver<MixtureModel>(mesh, chute, MixtureModel(p), opt, {BoundaryCondition{BoundaryKind::wall, {}}});
+}
+
+template <class Model>
+int bench_model(const Mesh& mesh, int steps, int order, const std::string& json) {
   // A fully wet square with a smooth surface perturbation: every cell does the full work.
-  const double size = std::sqrt(1.0 / (cells_target * 0.5 * std::sqrt(3.0) / 2.0 * 1.0));
-  const Mesh mesh = build_mesh(mesh_rectangle(0, 1, 0, 1, size));
   SchemeOptions opt;
   opt.order = order;
-  DryModel::Parameters p;
-  p.basal_friction_angle = 20.0 * M_PI / 180.0;
   const ChuteProfile chute({ChuteSegment{1.0, 30.0 * M_PI / 180, 30.0 * M_PI / 180}});
-  Solver<DryModel> solver(mesh, chute, DryModel(p), opt, {BoundaryCondition{BoundaryKind::wall, {}}});
+  Solver<Model> solver = bench_solver<Model>(mesh, chute, opt);
   for (int c = 0; c < mesh.n_cells; ++c) {
     const double x = mesh.centroid_x[c], y = mesh.centroid_y[c];
-    const double P[3] = {0.1 + 0.02 * std::sin(6 * x) * std::cos(5 * y), 0.5, 0.1};
+    const double P[4] = {0.1 + 0.02 * std::sin(6 * x) * std::cos(5 * y), 0.5, 0.1, 0.6};
     solver.set_primitive(c, P);
   }
   solver.step(1e9);  // warm-up
@@ -94,21 +110,29 @@ int command_bench(double cells_target, int steps, int order, const std::string& 
 #ifdef _OPENMP
   threads = omp_get_max_threads();
 #endif
-  std::printf("bench dry model, order %d, ssp_rk2, %d cells, %d steps, %d thread(s)\n", order, mesh.n_cells, steps, threads);
+  std::printf("bench %s model, order %d, ssp_rk2, %d cells, %d steps, %d thread(s)\n", Model::name, order, mesh.n_cells,
+              steps, threads);
   std::printf("  wall %.3f s, %.1f ns per cell-step, %.3g cell-steps per second\n", wall, 1e9 * wall / cs, cs / wall);
   for (int i = 0; i < PhaseTimes::n; ++i)
     std::printf("  %-12s %7.1f ns per cell-step\n", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
   if (!json.empty()) {
     FILE* f = std::fopen(json.c_str(), "w");
     if (!f) throw InputError(json, "", "cannot write the benchmark file");
-    std::fprintf(f, "{\"model\": \"dry\", \"order\": %d, \"cells\": %d, \"steps\": %d, \"threads\": %d, \"wall_s\": %.6f, "
-                    "\"ns_per_cell_step\": %.3f", order, mesh.n_cells, steps, threads, wall, 1e9 * wall / cs);
+    std::fprintf(f, "{\"model\": \"%s\", \"order\": %d, \"cells\": %d, \"steps\": %d, \"threads\": %d, \"wall_s\": %.6f, "
+                    "\"ns_per_cell_step\": %.3f", Model::name, order, mesh.n_cells, steps, threads, wall, 1e9 * wall / cs);
     for (int i = 0; i < PhaseTimes::n; ++i)
       std::fprintf(f, ", \"%s_ns\": %.3f", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
     std::fprintf(f, "}\n");
     std::fclose(f);
   }
   return 0;
+}
+
+int command_bench(const std::string& model, double cells_target, int steps, int order, const std::string& json) {
+  const double size = std::sqrt(1.0 / (cells_target * std::sqrt(3.0) / 4.0));
+  const Mesh mesh = build_mesh(mesh_rectangle(0, 1, 0, 1, size));
+  if (model == "mixture") return bench_model<MixtureModel>(mesh, steps, order, json);
+  return bench_model<DryModel>(mesh, steps, order, json);
 }
 
 }  // namespace
@@ -148,6 +172,8 @@ int main(int argc, char** argv) {
 
   auto* bench = app.add_subcommand("bench", "ns per cell-step of the dry model on a fully wet square");
   double bench_cells = 200000;
+  std::string bench_model_name = "dry";
+  bench->add_option("--model", bench_model_name, "dry or mixture")->check(CLI::IsMember({"dry", "mixture"}));
   int bench_steps = 20, bench_order = 2;
   std::string bench_json;
   bench->add_option("--cells", bench_cells, "target number of triangles");
@@ -183,7 +209,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*info) return command_info(info_path);
-    if (*bench) return command_bench(bench_cells, bench_steps, bench_order, bench_json);
+    if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_json);
     if (*run) {
       const Scene scene = read_scene(scene_path);
       RunOptions opt;

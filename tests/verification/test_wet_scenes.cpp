@@ -1,0 +1,109 @@
+// The shipped wet scenes: the flume against the published facts it was calibrated to, and the
+// solid fraction within (0, 1) in every cell of every wet scene.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <fstream>
+#include <sstream>
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include "app/simulation.hpp"
+#include "io/scene.hpp"
+#include "../unit/test_support.hpp"
+
+using namespace granfv;
+
+namespace {
+struct Gauge { double arrival = -1, peak = 0; };
+// from a probe CSV: first time h > 1 cm and the largest h, per gauge
+std::map<std::string, Gauge> gauges(const std::string& csv) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  std::map<std::string, Gauge> g;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::vector<double> v;
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    for (std::size_t i = 1; i < head.size(); ++i)
+      if (head[i].size() > 2 && head[i].substr(head[i].size() - 2) == "_h") {
+        auto& x = g[head[i].substr(0, head[i].size() - 2)];
+        if (x.arrival < 0 && v[i] > 0.01) x.arrival = v[0];
+        x.peak = std::max(x.peak, v[i]);
+      }
+  }
+  return g;
+}
+Gauge run_flume(const std::string& scene, const std::string& dir) {
+  Scene sc = read_scene(test::source_path(scene));
+  sc.end_time = 9.0;
+  sc.output_interval = 9.0;
+  RunOptions opt;
+  opt.output_directory = dir;
+  opt.quiet = true;
+  run_scene(sc, opt);
+  auto g = gauges(dir + "/" + sc.name + "_probes.csv");
+  return g["x32"];
+}
+}  // namespace
+
+TEST(WetScenes, FlumeMeetsThePublishedFactsAndDilatancyMakesItMoreMobile) {
+  const auto dir = (std::filesystem::temp_directory_path() / "granfv_flume").string();
+  std::filesystem::remove_all(dir);
+  const Gauge with = run_flume("scenes/usgs_flume.toml", dir);
+  const Gauge without = run_flume("scenes/usgs_flume_no_dilatancy.toml", dir);
+  // George & Iverson 2014: the front reaches x = 32 m near 3.0 s; the peak depth of 8 runs
+  // spreads over 13 to 24 cm
+  EXPECT_NEAR(with.arrival, 3.0, 0.5);
+  EXPECT_GT(with.peak, 0.13);
+  EXPECT_LT(with.peak, 0.24);
+  // without dilatancy the pore pressure stays hydrostatic: less mobile, a later front
+  EXPECT_GT(without.arrival, with.arrival + 0.5);
+  const auto g = gauges(dir + "/usgs_flume_no_dilatancy_probes.csv");
+  const auto h = gauges(dir + "/usgs_flume_probes.csv");
+  EXPECT_GT(g.at("x66").arrival, h.at("x66").arrival + 0.5);
+}
+
+TEST(WetScenes, SolidFractionStaysInsideZeroOneInEveryCell) {
+  for (const char* name : {"scenes/chute_dam_wet.toml", "scenes/chute_wedge_wet.toml", "scenes/usgs_flume.toml"}) {
+    Scene sc = read_scene(test::source_path(name));
+    if (sc.name != "usgs_flume") {  // coarser and shorter, through the impact on the obstacle
+      for (auto& [k, v] : sc.geo_parameters)
+        if (k == "size_far") v = 0.03;
+        else if (k == "size_near") v = 0.01;
+      sc.end_time = 0.6;
+    } else {
+      sc.end_time = 6.0;
+    }
+    sc.output_interval = 0.2 * sc.end_time;
+    sc.output_times.clear();
+    RunOptions opt;
+    opt.output_directory = (std::filesystem::temp_directory_path() / ("granfv_phi_" + sc.name)).string();
+    opt.quiet = true;
+    const RunSummary s = run_scene(sc, opt);
+    for (int k = 0; k < s.outputs_written; ++k) {
+      char f[64];
+      std::snprintf(f, sizeof f, "_%04d.vtu", k);
+      vtkNew<vtkXMLUnstructuredGridReader> r;
+      r->SetFileName((opt.output_directory + "/" + sc.name + f).c_str());
+      r->Update();
+      vtkDataArray* phi = r->GetOutput()->GetCellData()->GetArray("phi_s");
+      vtkDataArray* h = r->GetOutput()->GetCellData()->GetArray("h");
+      ASSERT_TRUE(phi && h) << name;
+      for (vtkIdType c = 0; c < phi->GetNumberOfTuples(); ++c)
+        if (h->GetTuple1(c) > 0) {
+          ASSERT_GT(phi->GetTuple1(c), 0.0) << name << " output " << k << " cell " << c;
+          ASSERT_LT(phi->GetTuple1(c), 1.0) << name << " output " << k << " cell " << c;
+        }
+    }
+  }
+}

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""Numbers of chute runs at chosen times, from their VTU series: lateral extent (y range of cells
+with h above --depth), the front's largest x on the flat frame... (physical X), the volume held in
+front of the obstacle (cells within --upstream m upslope of it, by physical X), and for wet runs
+the largest lambda = p_bed / (rho g h c) just in front of the obstacle and its mean over the flow.
+
+Usage: tools/chute_compare.py OUT/chute_dam_dry.pvd OUT/chute_dam_wet.pvd [--times 0.4 0.663 0.93]
+       [--obstacle-x 0.650]   (the obstacle's upslope face, chute x)
+"""
+import argparse
+import math
+import os
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+DEG = math.pi / 180
+
+
+def chute_X(x):  # physical X of chute x on the Darmstadt profile (SPEC §2)
+    k = 40 * DEG / 0.1465
+    if x <= 0.9335:
+        return x * math.cos(40 * DEG)
+    if x <= 1.08:
+        z = 40 * DEG - k * (x - 0.9335)
+        return 0.9335 * math.cos(40 * DEG) + (math.sin(40 * DEG) - math.sin(z)) / k
+    return 0.9335 * math.cos(40 * DEG) + math.sin(40 * DEG) / k + (x - 1.08)
+
+
+def read(path):
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    g = r.GetOutput()
+    pts = vtk_to_numpy(g.GetPoints().GetData())
+    cells = vtk_to_numpy(g.GetCells().GetConnectivityArray()).reshape(-1, 3)
+    cd = g.GetCellData()
+    f = {cd.GetArrayName(i): vtk_to_numpy(cd.GetArray(i)) for i in range(cd.GetNumberOfArrays())}
+    p = pts[cells]
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    return p.mean(axis=1), area, f
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("pvd", nargs="+")
+    ap.add_argument("--times", type=float, nargs="+", default=[0.397, 0.663, 0.93, 1.197])
+    ap.add_argument("--depth", type=float, default=1e-3)
+    ap.add_argument("--obstacle-x", type=float, default=0.650)
+    ap.add_argument("--upstream", type=float, default=0.10)
+    a = ap.parse_args()
+    X0 = chute_X(a.obstacle_x)
+    print(f"{'run':18s} {'t s':>6s} {'width m':>8s} {'front X m':>9s} {'held L':>7s} {'lambda max front':>16s} {'lambda mean':>11s}")
+    for pvd in a.pvd:
+        entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(pvd).getroot().iter("DataSet")]
+        name = os.path.basename(pvd).replace(".pvd", "")
+        for t in a.times:
+            tt, f = min(entries, key=lambda e: abs(e[0] - t))
+            c, area, fields = read(os.path.join(os.path.dirname(pvd), f))
+            h = fields["h"]
+            wet = h > a.depth
+            width = c[wet, 1].max() - c[wet, 1].min() if wet.any() else 0.0
+            front = c[wet, 0].max() if wet.any() else 0.0
+            front_zone = wet & (c[:, 0] > X0 - a.upstream) & (c[:, 0] < X0) & (np.abs(c[:, 1]) < 0.1)
+            held = 1000 * np.sum(h[front_zone] * area[front_zone])
+            lam = ""
+            if "lambda" in fields:
+                L = fields["lambda"]
+                lam = f"{L[front_zone].max() if front_zone.any() else float('nan'):16.3f} {np.sum(L[wet] * h[wet] * area[wet]) / np.sum(h[wet] * area[wet]):11.3f}"
+            print(f"{name:18s} {tt:6.3f} {width:8.3f} {front:9.3f} {held:7.3f} {lam}")
+
+
+if __name__ == "__main__":
+    main()
