@@ -42,5 +42,22 @@ check "bad boundary kind" 2 '[boundaries] wall: expected "wall", "outflow" or an
   "$granfv" run "$work/bad_boundary.toml" --out "$work/out_bad2"
 check "usage" 2 "scene is required" "$granfv" run
 
+# a run that breaks down (here: a speed limit far below the flow's) stops with exit 3, a
+# diagnosis naming the step, the cell and its state, and keeps the last good state
+sed -e "s|../../geo/|$src/geo/|" -e 's/^end = 3.0/end = 0.5/' "$src/tests/data/cap_on_plain_chute.toml" > "$work/fail.toml"
+printf '[numerics]\nmax_speed = 0.5\n' >> "$work/fail.toml"
+check "runtime failure" 3 "above numerics.max_speed = 0.5 m/s; state restored to the last good step" \
+  "$granfv" run "$work/fail.toml" --out "$work/out_fail" --quiet
+grep -qE "step [0-9]+ at t = .* cell [0-9]+ at \(x, y\)" "$work/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: no diagnosis"; }
+for f in cap_on_plain_chute_last_good.vtu cap_on_plain_chute.ckpt cap_on_plain_chute.pvd; do
+  [ -s "$work/out_fail/$f" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: runtime failure left no $f"; }
+done
+
+# progress: plain lines when stderr is not a terminal, none with --quiet
+sed -e "s|../../geo/|$src/geo/|" -e 's/^end = 3.0/end = 0.3/' "$src/tests/data/cap_on_plain_chute.toml" > "$work/short.toml"
+check "progress lines" 0 "ETA" "$granfv" run "$work/short.toml" --out "$work/out_short"
+check "quiet" 0 "wrote" "$granfv" run "$work/short.toml" --out "$work/out_short" --quiet
+grep -q "ETA" "$work/out" && { failed=$((failed + 1)); echo "FAIL: --quiet printed progress"; } || passed=$((passed + 1))
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

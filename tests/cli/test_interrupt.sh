@@ -33,6 +33,18 @@ code=$?
 [ "$code" -eq 0 ] && ok || no "restart after SIGINT: exit $code: $(cat "$work/res.log")"
 grep -q "wrote 76 VTU files" "$work/res.log" && ok || no "restart after SIGINT: $(cat "$work/res.log")"
 
+# SIGTERM: the same
+"$granfv" run "$work/scene.toml" --out "$work/term" --quiet > "$work/term.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  [ "$(wc -l < "$work/term/cap_on_plain_chute_diagnostics.csv" 2> /dev/null || echo 0)" -ge 5 ] && break
+  sleep 0.1
+done
+kill -TERM $pid
+wait $pid
+code=$?
+[ "$code" -eq 130 ] && [ -f "$work/term/cap_on_plain_chute.ckpt" ] && ok || no "SIGTERM: exit $code: $(cat "$work/term.log")"
+
 for k in 1 2 3; do
   "$granfv" run "$work/scene.toml" --out "$work/kill$k" --quiet > /dev/null 2>&1 &
   pid=$!

@@ -111,3 +111,27 @@ TEST(MixtureConservation, MassExactSolidMassByTheDilatancyBudgetPhiBounded) {
   EXPECT_LT(phi_max, 1.0);
   EXPECT_GT(phi_max, 0.58);  // contraction raised phi somewhere
 }
+
+TEST(MixtureLimits, LakeAtRestOverAnEmergedBumpStaysExact) {
+  // uniform phi: rho is the same everywhere, and the well-balanced bed source cancels the
+  // pressure flux as for the dry model, across the shoreline too
+  auto bump = [](double x, double y) { return std::max(0.0, 0.3 - 2.0 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5))); };
+  const Mesh mesh = test::rectangle(0, 1, 0, 1, 0.04, bump);
+  auto p = table1();
+  Solver<MixtureModel> s(mesh, ChuteProfile(), MixtureModel(p), SchemeOptions{}, walls(mesh));
+  InitialCondition ic;
+  ic.kind = "lake", ic.level = 0.2, ic.solid_fraction = 0.6;
+  set_initial_state(s, ic);
+  std::vector<double> m0(s.cons(0), s.cons(0) + mesh.n_cells), ms0(s.cons(1), s.cons(1) + mesh.n_cells);
+  for (int k = 0; k < 1000; ++k) s.step(1.0);
+  double dm = 0, dms = 0, q = 0;
+  for (int c = 0; c < mesh.n_cells; ++c) {
+    dm = std::max(dm, std::abs(s.cons(0)[c] - m0[c]));
+    dms = std::max(dms, std::abs(s.cons(1)[c] - ms0[c]));
+    q = std::max(q, std::hypot(s.cons(2)[c], s.cons(3)[c]));
+  }
+  const double m_scale = 2000 * 0.2;  // rho h
+  EXPECT_LT(dm, 1e-13 * m_scale);
+  EXPECT_LT(dms, 1e-13 * m_scale);
+  EXPECT_LT(q, 1e-13 * m_scale);
+}
