@@ -225,10 +225,13 @@ int main(int argc, char** argv) {
         return 130;
       }
       const double ns = 1e9 * s.solver_seconds / static_cast<double>(s.cell_steps);
+      const double ns_active = 1e9 * s.solver_seconds / static_cast<double>(std::max(1L, s.active_cell_steps));
       std::printf("%s: %ld steps, %ld cell-steps, %.3g cell-steps/s, %.1f ns per cell-step (solver), wall %.2f s, "
                   "mass error %.2e (relative, outflow %.4g of %.4g)\n",
                   scene.name.c_str(), s.steps, s.cell_steps, s.cell_steps / s.solver_seconds, ns, s.wall_seconds,
                   s.relative_mass_error, s.mass_outflow, s.mass_initial);
+      std::printf("active set: %.1f%% of the cell-steps computed, %.1f ns per computed cell-step\n",
+                  100.0 * s.active_cell_steps / std::max(1L, s.cell_steps), ns_active);
       std::printf("phases:");
       for (int i = 0; i < PhaseTimes::n; ++i)
         std::printf(" %s %.1f ns", PhaseTimes::names[i], 1e9 * s.phases.seconds[i] / static_cast<double>(s.cell_steps));

@@ -100,13 +100,15 @@ class FieldRecorder {
       : s_(s), chute_(chute), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0) {}
 
   void track() {
-    const int n = s_.n_cells();
-    for (int c = 0; c < n; ++c) {
+    for (int c = 0; c < s_.n_cells(); ++c) {
       double P[Model::n_prim];
       s_.primitive(c, P);
-      h_max_[c] = std::max(h_max_[c], P[0]);
-      speed_max_[c] = std::max(speed_max_[c], std::hypot(P[1], P[2]));
+      track(c, P[0], std::hypot(P[1], P[2]));
     }
+  }
+  void track(int c, double h, double speed) {
+    h_max_[c] = std::max(h_max_[c], h);
+    speed_max_[c] = std::max(speed_max_[c], speed);
   }
 
   const std::vector<double>& h_max() const { return h_max_; }
@@ -257,6 +259,7 @@ class Run {
       // the first output time after the checkpoint's (the schedule may extend past the old end)
       while (next < schedule_.size() && schedule_[next] <= restart.time + 1e-12 * std::max(1.0, sc_.end_time)) ++next;
     } else {
+      full_stats();
       write_diagnostics(0.0);
       recorder_.track();
       write_output();
@@ -270,6 +273,7 @@ class Run {
     Progress progress(opt_.quiet, sc_.end_time);
     progress.start(solver_.time, solver_.steps);
     const long steps_at_start = solver_.steps;
+    const long active_at_start = solver_.active_cell_steps;
     try {
       while (next < schedule_.size()) {
         if (stop_signal.load() != 0 || (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
@@ -282,7 +286,6 @@ class Run {
           throw RunFailure("reached max_steps = " + std::to_string(sc_.max_steps) + " at t = " + std::to_string(solver_.time) + " s");
         const double dt = solver_.step(schedule_[next] - solver_.time);
         check_step(dt, schedule_[next]);
-        recorder_.track();
         if (schedule_[next] - solver_.time <= 1e-12 * std::max(1.0, sc_.end_time)) {
           solver_.time = schedule_[next];
           write_output();
@@ -306,6 +309,7 @@ class Run {
     progress.finish();
     sum_.steps = solver_.steps;
     sum_.cell_steps = solver_.steps - steps_at_start > 0 ? (solver_.steps - steps_at_start) * mesh_.n_cells : 0;
+    sum_.active_cell_steps = solver_.active_cell_steps - active_at_start;
     sum_.solver_seconds = solver_.times.total();
     sum_.phases = solver_.times;
     sum_.mass_final = total_mass(solver_);
@@ -349,6 +353,8 @@ class Run {
     clock_start_ = std::chrono::steady_clock::now();
   }
 
+  // After a step: the time-step collapse and speed checks, the running peaks and the step's
+  // diagnostics, in one pass over the cells that can hold material (the active set).
   void check_step(double dt, double target) {
     if (dt < sc_.min_time_step && target - (solver_.time - dt) > sc_.min_time_step) {
       solver_.restore_previous();
@@ -357,10 +363,12 @@ class Run {
         << " s fell below min_time_step = " << sc_.min_time_step << " s (time-step collapse)";
       throw RunFailure(s.str());
     }
-    for (int c = 0; c < mesh_.n_cells; ++c) {
+    step_stats_ = Stats{};
+    for (int c : solver_.active_cell_list()) {
       double P[Model::n_prim];
       solver_.primitive(c, P);
       const double speed = std::hypot(P[1], P[2]);
+      add(c, P, speed);
       if (speed > sc_.numerics.max_speed) {
         solver_.restore_previous();
         std::ostringstream s;
@@ -370,6 +378,32 @@ class Run {
         throw RunFailure(s.str());
       }
     }
+    for (int c : solver_.active_cell_list()) {
+      double P[Model::n_prim];
+      solver_.primitive(c, P);
+      recorder_.track(c, P[0], std::hypot(P[1], P[2]));
+    }
+  }
+
+  struct Stats {
+    double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
+  };
+  void add(int c, const double* P, double speed) {
+    const double a = mesh_.area[c];
+    step_stats_.mass += solver_.cons(0)[c] * a;
+    step_stats_.solid += solver_.cons(Model::fraction_component >= 0 ? Model::fraction_component : 0)[c] * a;
+    step_stats_.ke += 0.5 * solver_.model().mass_of_prim(P) * speed * speed * a;
+    if (P[0] > 0) step_stats_.vmax = std::max(step_stats_.vmax, speed);
+    if (P[0] > sc_.front_depth) step_stats_.front = std::max(step_stats_.front, mesh_.centroid_x[c]);
+  }
+  Stats full_stats() {
+    step_stats_ = Stats{};
+    for (int c = 0; c < mesh_.n_cells; ++c) {
+      double P[Model::n_prim];
+      solver_.primitive(c, P);
+      add(c, P, std::hypot(P[1], P[2]));
+    }
+    return step_stats_;
   }
 
   void write_output() {
@@ -402,27 +436,13 @@ class Run {
   }
 
   void write_diagnostics(double dt) {
-    double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
-    long active = 0;
-    for (int c = 0; c < solver_.n_cells(); ++c) {
-      double P[Model::n_prim];
-      solver_.primitive(c, P);
-      const double a = mesh_.area[c];
-      const double v2 = P[1] * P[1] + P[2] * P[2];
-      mass += solver_.cons(0)[c] * a;
-      solid += solver_.cons(Model::fraction_component >= 0 ? Model::fraction_component : 0)[c] * a;
-      ke += 0.5 * solver_.model().mass_of_prim(P) * v2 * a;
-      if (P[0] > 0) {
-        ++active;
-        vmax = std::max(vmax, std::sqrt(v2));
-      }
-      if (P[0] > sc_.front_depth) front = std::max(front, mesh_.centroid_x[c]);
-    }
+    const Stats st = step_stats_;
+    const long active = solver_.active_cells();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start_).count();
     std::ostringstream line;
     line.precision(12);
-    line << solver_.time << "," << dt << "," << mass << "," << solid << "," << ke << "," << vmax << ","
-         << (std::isfinite(front) ? front : 0.0) << "," << active << "," << wall << "\n";
+    line << solver_.time << "," << dt << "," << st.mass << "," << st.solid << "," << st.ke << "," << st.vmax << ","
+         << (std::isfinite(st.front) ? st.front : 0.0) << "," << active << "," << wall << "\n";
     diag_ << line.str() << std::flush;
     if (probes_.is_open()) {
       std::ostringstream p;
@@ -457,6 +477,7 @@ class Run {
   std::ofstream diag_, probes_;
   std::chrono::steady_clock::time_point clock_start_;
   RunSummary sum_;
+  Stats step_stats_;
 };
 
 }  // namespace

@@ -22,7 +22,8 @@ struct RunOptions {
 struct RunSummary {
   std::string pvd, diagnostics;
   long steps = 0;
-  long cell_steps = 0;
+  long cell_steps = 0;           // steps times all cells
+  long active_cell_steps = 0;    // cells computed (the active set), summed over steps
   double wall_seconds = 0, solver_seconds = 0;
   double mass_initial = 0, mass_final = 0, mass_outflow = 0;
   double relative_mass_error = 0;  // (final + outflow - initial) / initial

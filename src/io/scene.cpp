@@ -357,7 +357,7 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   // [numerics]
   Section num(path, "numerics", sub(path, root, "numerics", false),
               {"order", "limiter", "time_integrator", "edge_gauss_points", "cfl", "desingularisation_depth", "draining",
-               "wet_dry_reconstruction", "rest_preserving", "dry_depth", "max_speed"});
+               "wet_dry_reconstruction", "rest_preserving", "dry_depth", "max_speed", "active_set"});
   auto& o = sc.numerics;
   const double order = num.number_or("order", 2, 1, 2);
   if (order != 1 && order != 2) num.fail("order", "expected 1 or 2");
@@ -377,6 +377,7 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   o.draining = num.boolean("draining", true);
   o.wet_dry_reconstruction = num.boolean("wet_dry_reconstruction", true);
   o.rest_preserving = num.boolean("rest_preserving", true);
+  o.active_set = num.boolean("active_set", true);
 
   // [output]
   Section out(path, "output", sub(path, root, "output", false),

@@ -19,6 +19,7 @@ struct SchemeOptions {
   bool draining = true;                // limit outflow to the cell's content (Bollermann et al. 2013)
   bool wet_dry_reconstruction = true;  // flat surface in partially flooded cells (Liu et al. 2018)
   bool rest_preserving = true;         // no numerical diffusion between cells exactly at rest
+  bool active_set = true;              // compute only cells with material and their neighbours
 };
 
 const char* to_string(Limiter l);

@@ -117,12 +117,50 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   drain_.assign(n, 1.0);
   for (int e = 0; e < mesh_.n_edges; ++e)
     if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
+  cell_mark_.assign(n, 0);
+  edge_mark_.assign(mesh_.n_edges, 0);
+}
+
+template <class Model>
+void Solver<Model>::build_active_set(const double* U) {
+  // Cells with material, their neighbours (which may receive some), and the edges of cells with
+  // material. Every other cell is dry with dry neighbours: its update is exactly zero and its
+  // edges carry no flux, so skipping them changes no bit of the result.
+  const int n = mesh_.n_cells, ne = mesh_.n_edges;
+  if (!options_.active_set) {
+    if (static_cast<int>(active_cells_.size()) != n) {
+      active_cells_.resize(n);
+      active_edges_.resize(ne);
+      for (int c = 0; c < n; ++c) active_cells_[c] = c;
+      for (int e = 0; e < ne; ++e) active_edges_[e] = e;
+      std::fill(edge_mark_.begin(), edge_mark_.end(), 1);
+    }
+    return;
+  }
+  for (int c : active_cells_) cell_mark_[c] = 0;
+  for (int e : active_edges_) edge_mark_[e] = 0;
+  active_cells_.clear();
+  active_edges_.clear();
+  for (int c = 0; c < n; ++c) {
+    if (!(U[c] > 0.0)) continue;
+    cell_mark_[c] = 1;
+    for (int i = 0; i < 3; ++i) {
+      const int nb = mesh_.cell_neighbors[c][i];
+      if (nb >= 0) cell_mark_[nb] = 1;
+      edge_mark_[mesh_.cell_edges[c][i]] = 1;
+    }
+  }
+  for (int c = 0; c < n; ++c)
+    if (cell_mark_[c]) active_cells_.push_back(c);
+  for (int e = 0; e < ne; ++e)
+    if (edge_mark_[e]) active_edges_.push_back(e);
 }
 
 template <class Model>
 double Solver<Model>::stage_outflow(double dt) const {
   double out = 0.0;
   for (int e : boundary_edges_) {
+    if (!edge_mark_[e]) continue;  // not computed this stage: no material beside it
     const double H = flux_[static_cast<std::size_t>(e) * NC];
     const double f = options_.draining && H > 0.0 ? drain_[mesh_.edge_cells[e][0]] : 1.0;
     out += dt * mesh_.edge_length[e] * f * H;
@@ -170,8 +208,10 @@ void Solver<Model>::primitive(int c, double* P) const {
 template <class Model>
 void Solver<Model>::compute_primitives(const double* U) {
   const int n = mesh_.n_cells;
+  const int na = static_cast<int>(active_cells_.size());
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) {
+  for (int k = 0; k < na; ++k) {
+    const int c = active_cells_[k];
     double local[NC], P[NP];
     load<NC>(U, c, n, local);
     const auto vel = velocity(U, c);
@@ -211,12 +251,13 @@ void Solver<Model>::ghost(const double* P, int e, double* G) const {
 
 template <class Model>
 void Solver<Model>::reconstruct() {
-  const int n = mesh_.n_cells;
   const int ngp = ngp_;
   const bool second = options_.order >= 2;
   const Limiter limiter = options_.limiter;
+  const int na = static_cast<int>(active_cells_.size());
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) {
+  for (int k = 0; k < na; ++k) {
+    const int c = active_cells_[k];
     const CellGeometry& geo = geometry_[c];
     const double* self = &cell_[static_cast<std::size_t>(c) * NS];
     double P[NP];
@@ -338,11 +379,12 @@ void Solver<Model>::reconstruct() {
 
 template <class Model>
 double Solver<Model>::compute_fluxes(const double* U) {
-  const int ne = mesh_.n_edges;
   const int ngp = ngp_;
   double dt = INFINITY;
+  const int na = static_cast<int>(active_edges_.size());
 #pragma omp parallel for schedule(static) reduction(min : dt)
-  for (int e = 0; e < ne; ++e) {
+  for (int k = 0; k < na; ++k) {
+    const int e = active_edges_[k];
     const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
     const bool boundary = mesh_.edge_cells[e][1] < 0;
     double H[NC] = {};
@@ -392,9 +434,10 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
   // Draining time step (Bollermann, Chen, Kurganov & Noelle 2013): a cell never sends out more of
   // the first conserved quantity (h or m) than it holds; its outgoing fluxes are scaled by
   // min(1, content / (dt * outflow)).
-  const int n = mesh_.n_cells;
+  const int na = static_cast<int>(active_cells_.size());
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) {
+  for (int k = 0; k < na; ++k) {
+    const int c = active_cells_[k];
     double out = 0.0;
     for (int i = 0; i < 3; ++i) {
       const int e = mesh_.cell_edges[c][i];
@@ -413,8 +456,10 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
   constexpr int f = Model::fraction_component >= 0 ? Model::fraction_component : 0;
   bool bad = false;
   double source = 0.0;
+  const int na = static_cast<int>(active_cells_.size());
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
-  for (int c = 0; c < n; ++c) {
+  for (int k = 0; k < na; ++k) {
+    const int c = active_cells_[k];
     double acc[NC] = {};
     for (int i = 0; i < 3; ++i) {
       const int e = mesh_.cell_edges[c][i];
@@ -512,7 +557,15 @@ double Solver<Model>::step(double dt_max) {
   static constexpr double s_rk3[3] = {1.0 / 6.0, 2.0 / 3.0, 1.0};
   double dt = 0.0;
   for (int stage = 0; stage < stages; ++stage) {
-    { PhaseClock clock(times.seconds[0]); compute_primitives(U_.data()); }
+    {
+      PhaseClock clock(times.seconds[0]);
+      build_active_set(U_.data());
+      if (stage == 0) {
+        last_active_ = static_cast<long>(active_cells_.size());
+        active_cell_steps += last_active_;
+      }
+      compute_primitives(U_.data());
+    }
     { PhaseClock clock(times.seconds[1]); reconstruct(); }
     double dt_cfl;
     { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(U_.data()); }
@@ -552,6 +605,7 @@ void Solver<Model>::restore_previous() {
   fraction_source -= last_source;
   --steps;
   cell_steps -= mesh_.n_cells;
+  active_cell_steps -= last_active_;
 }
 
 template class Solver<DryModel>;

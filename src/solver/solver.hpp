@@ -64,12 +64,17 @@ class Solver {
   // the integral of the implicit source of the transported fraction (the mixture's dilatancy
   // source s_s over the area and time): m_s changes by this and by boundary fluxes only
   double fraction_source = 0.0, last_source = 0.0;
+  long active_cell_steps = 0;  // cells computed, summed over steps (first stage's active set)
+  int active_cells() const { return static_cast<int>(active_cells_.size()); }
+  // The cells of the last stage's active set: every cell with material is among them.
+  const std::vector<int>& active_cell_list() const { return active_cells_; }
   long cell_steps = 0;
   PhaseTimes times;
 
  private:
   struct Velocity { double u, v; };
   Velocity velocity(const double* U, int c) const;
+  void build_active_set(const double* U);
   void compute_primitives(const double* U);
   void reconstruct();
   double compute_fluxes(const double* U);
@@ -111,6 +116,11 @@ class Solver {
   std::vector<double> flux_;                  // per edge: NC components (per unit length)
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
   std::vector<int> boundary_edges_;
+  // the active set (SPEC §4): cells with material and their neighbours, and the edges of cells
+  // with material, in mesh order; the marks say who is in
+  std::vector<int> active_cells_, active_edges_;
+  std::vector<unsigned char> cell_mark_, edge_mark_;
+  long last_active_ = 0;
   double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
 };
 
