@@ -12,9 +12,12 @@ import math
 import os
 import xml.etree.ElementTree as ET
 
+import sys
+
 import numpy as np
-import vtk
-from vtk.util.numpy_support import vtk_to_numpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_fields  # noqa: E402  (the VTU reader)
 
 DEG = math.pi / 180
 
@@ -29,15 +32,8 @@ def chute_X(x):  # physical X of chute x on the Darmstadt profile (SPEC §2)
     return 0.9335 * math.cos(40 * DEG) + math.sin(40 * DEG) / k + (x - 1.08)
 
 
-def read(path):
-    r = vtk.vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    g = r.GetOutput()
-    pts = vtk_to_numpy(g.GetPoints().GetData())
-    cells = vtk_to_numpy(g.GetCells().GetConnectivityArray()).reshape(-1, 3)
-    cd = g.GetCellData()
-    f = {cd.GetArrayName(i): vtk_to_numpy(cd.GetArray(i)) for i in range(cd.GetNumberOfArrays())}
+def read(path):  # cell centroids, physical cell areas, cell fields
+    pts, cells, f, _ = plot_fields.read(path)
     p = pts[cells]
     area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
     return p.mean(axis=1), area, f

@@ -11,16 +11,18 @@ sed -e "s|../../geo/|$src/geo/|" -e 's/^end = 3.0/end = 1.5/' -e 's/^output_inte
   -e 's/size_far = 0.03/size_far = 0.015/' "$src/tests/data/cap_on_plain_chute.toml" > "$work/scene.toml"
 failed=0
 passed=0
+wait_stepping() {  # DIR: until the run writing there has taken a few steps (its handler is installed)
+  for _ in $(seq 600); do
+    [ "$(wc -l < "$1/cap_on_plain_chute_diagnostics.csv" 2> /dev/null || echo 0)" -ge 5 ] && return
+    sleep 0.1
+  done
+}
 ok() { passed=$((passed + 1)); }
 no() { failed=$((failed + 1)); echo "FAIL $*"; }
 
 "$granfv" run "$work/scene.toml" --out "$work/int" --quiet > "$work/int.log" 2>&1 &
 pid=$!
-# wait until it is stepping (the handler is installed before the first step)
-for _ in $(seq 600); do
-  [ "$(wc -l < "$work/int/cap_on_plain_chute_diagnostics.csv" 2> /dev/null || echo 0)" -ge 5 ] && break
-  sleep 0.1
-done
+wait_stepping "$work/int"
 kill -INT $pid
 wait $pid
 code=$?
@@ -36,10 +38,7 @@ grep -q "wrote 76 VTU files" "$work/res.log" && ok || no "restart after SIGINT: 
 # SIGTERM: the same
 "$granfv" run "$work/scene.toml" --out "$work/term" --quiet > "$work/term.log" 2>&1 &
 pid=$!
-for _ in $(seq 600); do
-  [ "$(wc -l < "$work/term/cap_on_plain_chute_diagnostics.csv" 2> /dev/null || echo 0)" -ge 5 ] && break
-  sleep 0.1
-done
+wait_stepping "$work/term"
 kill -TERM $pid
 wait $pid
 code=$?

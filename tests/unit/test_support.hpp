@@ -1,6 +1,7 @@
 // Helpers shared by the tests: unstructured gmsh meshes of rectangles with a bed, and runs.
 #pragma once
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -19,5 +20,12 @@ inline Mesh rectangle(double x0, double x1, double y0, double y1, double size,
 }
 
 inline std::string source_path(const std::string& rel) { return std::string(GRANFV_SOURCE_DIR) + "/" + rel; }
+
+// An empty directory under the system's temporary directory.
+inline std::string fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("granfv_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
 
 }  // namespace granfv::test

@@ -20,18 +20,10 @@
 
 using namespace granfv;
 
-namespace {
-std::string temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("granfv_" + name);
-  std::filesystem::remove_all(d);
-  return d.string();
-}
-}  // namespace
-
 TEST(ChuteRun, CapComesToCompleteRestOnTheRunoutAndStays) {
   Scene sc = read_scene(test::source_path("tests/data/cap_on_plain_chute.toml"));
   RunOptions opt;
-  opt.output_directory = temp_dir("cap_rest");
+  opt.output_directory = test::fresh_dir("cap_rest");
   opt.quiet = true;
   const RunSummary sum = run_scene(sc, opt);
   EXPECT_LT(std::abs(sum.relative_mass_error), 1e-12);
@@ -82,7 +74,7 @@ TEST(ChuteRun, VtuSeriesHasTheFieldsTheMassAndThePhysicalGeometry) {
   sc.end_time = 0.4;
   sc.output_interval = 0.2;
   RunOptions opt;
-  opt.output_directory = temp_dir("vtu");
+  opt.output_directory = test::fresh_dir("vtu");
   opt.quiet = true;
   const RunSummary sum = run_scene(sc, opt);
   EXPECT_EQ(sum.outputs_written, 3);

@@ -20,11 +20,6 @@
 using namespace granfv;
 
 namespace {
-std::string fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("granfv_restart_" + name);
-  std::filesystem::remove_all(d);
-  return d.string();
-}
 Scene short_scene(double end) {
   Scene sc = read_scene(test::source_path("tests/data/cap_on_plain_chute.toml"));
   sc.end_time = end;
@@ -45,12 +40,12 @@ std::vector<double> field(const std::string& vtu, const char* name) {
 
 TEST(Restart, ContinuesBitwiseIdenticallyFromACheckpoint) {
   RunOptions whole;
-  whole.output_directory = fresh_dir("whole");
+  whole.output_directory = test::fresh_dir("restart_whole");
   whole.quiet = true;
   const RunSummary a = run_scene(short_scene(0.4), whole);
 
   RunOptions first;
-  first.output_directory = fresh_dir("split");
+  first.output_directory = test::fresh_dir("restart_split");
   first.quiet = true;
   const RunSummary b1 = run_scene(short_scene(0.2), first);
   ASSERT_TRUE(std::filesystem::exists(b1.checkpoint));
@@ -73,7 +68,7 @@ TEST(Restart, ContinuesBitwiseIdenticallyFromACheckpoint) {
 
 TEST(Restart, RefusesForeignAndCorruptCheckpoints) {
   RunOptions first;
-  first.output_directory = fresh_dir("refuse");
+  first.output_directory = test::fresh_dir("restart_refuse");
   first.quiet = true;
   const RunSummary b1 = run_scene(short_scene(0.1), first);
   // another scene: a different friction angle
@@ -110,12 +105,12 @@ TEST(Restart, RefusesForeignAndCorruptCheckpoints) {
 
 TEST(Restart, AnInterruptedRunLeavesACheckpointThatFinishesTheRun) {
   RunOptions whole;
-  whole.output_directory = fresh_dir("ref");
+  whole.output_directory = test::fresh_dir("restart_ref");
   whole.quiet = true;
   const RunSummary a = run_scene(short_scene(0.3), whole);
 
   RunOptions cut;
-  cut.output_directory = fresh_dir("cut");
+  cut.output_directory = test::fresh_dir("restart_cut");
   cut.quiet = true;
   cut.stop_after_steps = 37;  // as if SIGINT arrived there
   const RunSummary b1 = run_scene(short_scene(0.3), cut);
