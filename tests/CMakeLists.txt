@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(granfv_unit unit/test_chute.cpp unit/test_mesh.cpp unit/test_model.cpp unit/test_scene.cpp unit/test_mixture.cpp)
+add_executable(granfv_unit unit/test_chute.cpp unit/test_mesh.cpp unit/test_model.cpp unit/test_scene.cpp unit/test_mixture.cpp unit/test_obstacles.cpp)
 target_link_libraries(granfv_unit PRIVATE granfv_core GTest::gtest_main)
 target_compile_definitions(granfv_unit PRIVATE GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(granfv_unit PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -46,6 +46,7 @@ def main():
     ap.add_argument("--depth", type=float, default=1e-3)
     ap.add_argument("--obstacle-x", type=float, default=0.650)
     ap.add_argument("--upstream", type=float, default=0.10)
+    ap.add_argument("--half-width", type=float, default=0.10, help="|y| of the zone in front of the obstacle")
     a = ap.parse_args()
     X0 = chute_X(a.obstacle_x)
     print(f"{'run':18s} {'t s':>6s} {'width m':>8s} {'front X m':>9s} {'held L':>7s} {'lambda max front':>16s} {'lambda mean':>11s}")
@@ -59,7 +60,7 @@ def main():
             wet = h > a.depth
             width = c[wet, 1].max() - c[wet, 1].min() if wet.any() else 0.0
             front = c[wet, 0].max() if wet.any() else 0.0
-            front_zone = wet & (c[:, 0] > X0 - a.upstream) & (c[:, 0] < X0) & (np.abs(c[:, 1]) < 0.1)
+            front_zone = wet & (c[:, 0] > X0 - a.upstream) & (c[:, 0] < X0) & (np.abs(c[:, 1]) < a.half_width)
             held = 1000 * np.sum(h[front_zone] * area[front_zone])
             lam = ""
             if "lambda" in fields:

@@ -36,6 +36,9 @@ class GmshSession {
     gmsh::initialize(static_cast<int>(argv.size()), argv.data(), false);
     gmsh::option::setNumber("General.Terminal", 0);
     gmsh::option::setNumber("General.Verbosity", 1);
+    // gmsh 4.8 keeps the ONELAB parameters that DefineConstant creates from one session to the
+    // next within a process, and they win over the .geo's defaults: start from none
+    gmsh::onelab::clear();
   }
   ~GmshSession() {
     gmsh::finalize();

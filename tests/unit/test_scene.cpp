@@ -50,13 +50,19 @@ std::string error_of(const std::string& text) {
 }  // namespace
 
 TEST(Scene, ShippedScenesParse) {
-  for (const char* s : {"scenes/chute_dam_dry.toml", "scenes/chute_wedge_dry.toml"}) {
-    const Scene sc = read_scene(test::source_path(s));
-    EXPECT_EQ(sc.model, "dry");
-    EXPECT_EQ(sc.end_time, 1.5);
-    EXPECT_EQ(sc.chute.size(), 3u);
-    EXPECT_EQ(sc.output_times.size(), 6u);
+  int chute = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("scenes"))) {
+    const Scene sc = read_scene(entry.path().string());
+    EXPECT_EQ(sc.name, entry.path().stem().string());
+    EXPECT_EQ(sc.chute.size(), 3u) << sc.name;
+    if (sc.name.rfind("chute_", 0) == 0) {  // the Darmstadt scenes: to 1.5 s at the paper's times
+      ++chute;
+      EXPECT_EQ(sc.model, sc.name.find("_wet") != std::string::npos ? "mixture" : "dry") << sc.name;
+      EXPECT_EQ(sc.end_time, 1.5) << sc.name;
+      EXPECT_EQ(sc.output_times.size(), 6u) << sc.name;
+    }
   }
+  EXPECT_EQ(chute, 6);
 }
 
 TEST(Scene, MinimalSceneTakesTheDefaults) {
