@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "chute/profile.hpp"
+#include "models/coulomb.hpp"
 
 namespace granfv {
 
@@ -88,17 +89,6 @@ struct DryModel {
     }
     const double normal = std::fmax(0.0, h * (param.gravity * s.cos_zeta + s.kappa * u * u));
     coulomb_projection(U[HU], U[HV], dt * tan_delta * normal);
-  }
-
-  static void coulomb_projection(double& qx, double& qy, double impulse) {
-    const double q = std::sqrt(qx * qx + qy * qy);
-    if (q <= impulse) {
-      qx = qy = 0.0;
-    } else {
-      const double f = 1.0 - impulse / q;
-      qx *= f;
-      qy *= f;
-    }
   }
 };
 

@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "chute/profile.hpp"
+#include "models/coulomb.hpp"
 
 namespace granfv {
 
@@ -167,15 +168,7 @@ struct MixtureModel {
     U[MV] *= drag;
     // Coulomb friction
     const double normal = std::max(0.0, c.effective_stress + (param.solid_density - param.fluid_density) * s.kappa * h * phi * u * u);
-    const double impulse = tau * c.friction * normal;
-    const double q = std::sqrt(U[MU] * U[MU] + U[MV] * U[MV]);
-    if (q <= impulse) {
-      U[MU] = U[MV] = 0.0;
-    } else {
-      const double f = 1.0 - impulse / q;
-      U[MU] *= f;
-      U[MV] *= f;
-    }
+    coulomb_projection(U[MU], U[MV], tau * c.friction * normal);
   }
 
   // model fields for the outputs (SPEC §3.2): lambda = p_bed / (rho g h c) (0: depleted pore

@@ -184,10 +184,16 @@ typename Solver<Model>::Velocity Solver<Model>::velocity(const double* U, int c)
   const double h = model_.depth(local), M = model_.inertial_mass(local);
   if (!(h > 0.0) || !(M > 0.0)) return {0.0, 0.0};
   const double qx = local[Model::momentum_x], qy = local[Model::momentum_y];
-  const double h4 = h * h * h * h;
-  if (h4 >= eps4_) return {qx / M, qy / M};
-  const double f = std::sqrt(2.0) * h * (h / M) / std::sqrt(h4 + eps4_);
+  if (h * h * h * h >= eps4_) return {qx / M, qy / M};
+  const double f = velocity_factor(h, M);
   return {qx * f, qy * f};
+}
+
+template <class Model>
+double Solver<Model>::velocity_factor(double h, double M) const {
+  // u = q * factor: 1/M where h^4 >= eps^4, else sqrt(2) h (h/M) / sqrt(h^4 + eps^4)
+  const double h4 = h * h * h * h;
+  return h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / std::sqrt(h4 + eps4_);
 }
 
 template <class Model>
@@ -453,7 +459,7 @@ template <class Model>
 double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
   const int n = mesh_.n_cells;
   const bool draining = options_.draining;
-  constexpr int f = Model::fraction_component >= 0 ? Model::fraction_component : 0;
+  constexpr int frac = Model::fraction_component >= 0 ? Model::fraction_component : 0;
   bool bad = false;
   double source = 0.0;
   const int na = static_cast<int>(active_cells_.size());
@@ -492,20 +498,19 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
       double u = 0.0;
       if (h > 0.0 && M > 0.0) {
-        const double h4 = h * h * h * h;
-        const double f = h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / std::sqrt(h4 + eps4_);
-        u = Uc[Model::momentum_x] * f;
+        const double factor = velocity_factor(h, M);
+        u = Uc[Model::momentum_x] * factor;
         if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
           Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
           u = 0.0;
-        } else if (h4 < eps4_) {  // thin layer: momentum from the desingularised velocity
-          Uc[Model::momentum_y] *= f * M;
+        } else if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
+          Uc[Model::momentum_y] *= factor * M;
           Uc[Model::momentum_x] = M * u;
         }
       }
-      const double before = Uc[f];
+      const double before = Uc[frac];
       model_.implicit_step(Uc, u, slope_[c], (1.0 - a0) * dt);
-      if constexpr (Model::fraction_component >= 0) source += (Uc[f] - before) * mesh_.area[c];
+      if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - before) * mesh_.area[c];
     }
     for (int v = 0; v < NC; ++v) {
       Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];

@@ -74,6 +74,7 @@ class Solver {
  private:
   struct Velocity { double u, v; };
   Velocity velocity(const double* U, int c) const;
+  double velocity_factor(double h, double M) const;  // desingularised 1/M
   void build_active_set(const double* U);
   void compute_primitives(const double* U);
   void reconstruct();
