@@ -69,6 +69,18 @@ int command_info(const std::string& path) {
   return 2;
 }
 
+// The process's peak resident set (VmHWM in /proc/self/status), in bytes; 0 if unknown.
+double peak_resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return 0.0;
+  char line[256];
+  double kb = 0.0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %lf kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb * 1024.0;
+}
+
 template <class Model>
 Solver<Model> bench_solver(const Mesh& mesh, const ChuteProfile& chute, const SchemeOptions& opt);
 
@@ -115,6 +127,9 @@ int bench_model(const Mesh& mesh, int steps, int order, const std::string& json)
   std::printf("  wall %.3f s, %.1f ns per cell-step, %.3g cell-steps per second\n", wall, 1e9 * wall / cs, cs / wall);
   for (int i = 0; i < PhaseTimes::n; ++i)
     std::printf("  %-12s %7.1f ns per cell-step\n", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
+  const double peak = peak_resident_bytes();
+  std::printf("  peak resident memory %.1f MB, %.0f bytes per cell (the whole process: gmsh and VTK included)\n",
+              peak / 1e6, peak / mesh.n_cells);
   if (!json.empty()) {
     FILE* f = std::fopen(json.c_str(), "w");
     if (!f) throw InputError(json, "", "cannot write the benchmark file");
@@ -122,7 +137,7 @@ int bench_model(const Mesh& mesh, int steps, int order, const std::string& json)
                     "\"ns_per_cell_step\": %.3f", Model::name, order, mesh.n_cells, steps, threads, wall, 1e9 * wall / cs);
     for (int i = 0; i < PhaseTimes::n; ++i)
       std::fprintf(f, ", \"%s_ns\": %.3f", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
-    std::fprintf(f, "}\n");
+    std::fprintf(f, ", \"peak_bytes_per_cell\": %.0f}\n", peak / mesh.n_cells);
     std::fclose(f);
   }
   return 0;
