@@ -154,7 +154,7 @@ TEST(DamBreak, DryBedRitterPositiveAndWithinTolerance) {
     err += std::abs(s.cons(0)[c] - exact) * mesh.area[c];
     norm += exact * mesh.area[c];
   }
-  // second order with minmod on 5 cm triangles: about 0.8 % (the dry front and the rarefaction's
-  // head carry most of it)
-  EXPECT_LT(err / norm, 0.015);
+  // second order with minmod on 5 cm triangles: 0.33 % measured (the dry front and the
+  // rarefaction's head carry most of it); the bound leaves a factor of two
+  EXPECT_LT(err / norm, 0.0066);
 }
