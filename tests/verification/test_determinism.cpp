@@ -1,7 +1,9 @@
 // Results are bitwise identical for any thread count and with the active set on or off.
 #include <gtest/gtest.h>
 
+#ifdef _OPENMP
 #include <omp.h>
+#endif
 
 #include "app/simulation.hpp"
 #include "models/dry.hpp"
@@ -13,12 +15,19 @@ using namespace granfv;
 
 namespace {
 constexpr double deg = M_PI / 180;
+void set_threads(int n) {
+#ifdef _OPENMP
+  omp_set_num_threads(n);
+#else
+  (void)n;  // a build without OpenMP runs one thread whatever is asked
+#endif
+}
 const ChuteProfile darmstadt({ChuteSegment{0.9335, 40 * deg, 40 * deg}, ChuteSegment{0.1465, 40 * deg, 0.0},
                               ChuteSegment{0.835, 0.0, 0.0}});
 
 template <class Model>
 std::vector<double> run(const Mesh& mesh, const Model& model, bool active, int threads, long* active_steps = nullptr) {
-  omp_set_num_threads(threads);
+  set_threads(threads);
   SchemeOptions opt;
   opt.active_set = active;
   std::vector<BoundaryCondition> bc(mesh.boundary_names.size());
@@ -30,7 +39,7 @@ std::vector<double> run(const Mesh& mesh, const Model& model, bool active, int t
   set_initial_state(s, ic);
   for (int k = 0; k < 250; ++k) s.step(1.0);
   if (active_steps) *active_steps = s.active_cell_steps;
-  omp_set_num_threads(2);
+  set_threads(2);
   return std::vector<double>(s.cons(0), s.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh.n_cells);
 }
 
