@@ -17,15 +17,18 @@ wait_stepping() {  # DIR: until the run writing there has taken a few steps (its
     sleep 0.1
   done
 }
+interrupt() {  # SIGNAL DIR: start a run writing to DIR, send SIGNAL once it steps; sets code
+  "$granfv" run "$work/scene.toml" --out "$2" --quiet > "$2.log" 2>&1 &
+  local pid=$!
+  wait_stepping "$2"
+  kill -"$1" $pid
+  wait $pid
+  code=$?
+}
 ok() { passed=$((passed + 1)); }
 no() { failed=$((failed + 1)); echo "FAIL $*"; }
 
-"$granfv" run "$work/scene.toml" --out "$work/int" --quiet > "$work/int.log" 2>&1 &
-pid=$!
-wait_stepping "$work/int"
-kill -INT $pid
-wait $pid
-code=$?
+interrupt INT "$work/int"
 [ "$code" -eq 130 ] && ok || no "SIGINT: exit $code, expected 130: $(cat "$work/int.log")"
 [ -f "$work/int/cap_on_plain_chute.ckpt" ] && ok || no "SIGINT: no checkpoint"
 grep -q "continue with --restart" "$work/int.log" && ok || no "SIGINT: no restart hint"
@@ -36,12 +39,7 @@ code=$?
 grep -q "wrote 76 VTU files" "$work/res.log" && ok || no "restart after SIGINT: $(cat "$work/res.log")"
 
 # SIGTERM: the same
-"$granfv" run "$work/scene.toml" --out "$work/term" --quiet > "$work/term.log" 2>&1 &
-pid=$!
-wait_stepping "$work/term"
-kill -TERM $pid
-wait $pid
-code=$?
+interrupt TERM "$work/term"
 [ "$code" -eq 130 ] && [ -f "$work/term/cap_on_plain_chute.ckpt" ] && ok || no "SIGTERM: exit $code: $(cat "$work/term.log")"
 
 for k in 1 2 3; do

@@ -112,23 +112,15 @@ TEST(Mesh, ReadsMsh41And22Alike) {
 }
 
 TEST(Mesh, RejectsQuadrilateralsAndEmptyMeshes) {
-  const auto dir = std::filesystem::temp_directory_path() / "granfv_quads";
-  std::filesystem::create_directories(dir);
-  const auto geo = dir / "quads.geo";
-  std::ofstream(geo) << "Point(1) = {0,0,0,0.2}; Point(2) = {1,0,0,0.2}; Point(3) = {1,1,0,0.2}; Point(4) = {0,1,0,0.2};\n"
-                        "Line(1) = {1,2}; Line(2) = {2,3}; Line(3) = {3,4}; Line(4) = {4,1};\n"
-                        "Curve Loop(1) = {1,2,3,4}; Plane Surface(1) = {1}; Recombine Surface{1};\n"
-                        "Physical Curve(\"wall\") = {1,2,3,4}; Physical Surface(\"d\") = {1};\n";
+  // the bad-input corpus's meshes: recombined quadrilaterals, and curves with no surface
   try {
-    mesh_geo(geo.string(), {});
+    mesh_geo(test::source_path("tests/bad_inputs/quads.geo"), {});
     FAIL() << "quadrilaterals accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("expected 3-node triangles only"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("quads.geo"), std::string::npos) << e.what();
   }
-  const auto lines = dir / "lines.geo";
-  std::ofstream(lines) << "Point(1) = {0,0,0,0.2}; Point(2) = {1,0,0,0.2}; Line(1) = {1,2}; Physical Curve(\"wall\") = {1};\n";
-  const RawMesh raw = mesh_geo(lines.string(), {});
+  const RawMesh raw = mesh_geo(test::source_path("tests/bad_inputs/no_surface.geo"), {});
   const auto check = check_mesh(raw);
   ASSERT_FALSE(check.ok());
   EXPECT_NE(check.problems[0].find("no triangles"), std::string::npos);
