@@ -36,7 +36,9 @@ add_library(granfv_core
   src/io/scene.cpp
   src/io/vtu.cpp
   src/io/checkpoint.cpp
-  src/app/simulation.cpp)
+  src/app/simulation.cpp
+  src/verification/exact.cpp
+  src/verification/cases.cpp)
 target_include_directories(granfv_core PUBLIC src)
 target_compile_options(granfv_core PRIVATE -Wall -Wextra)
 if(GRANFV_NATIVE)

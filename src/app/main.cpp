@@ -3,6 +3,7 @@
 //   granfv info MSH
 //   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet]
 //   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--json FILE]
+//   granfv verify [CASE] [--size H] [--variant NAME] [--dry-depth D] [--threads N] [--csv] [--cells-out CSV] [--list]
 // Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM).
 #include <CLI/CLI.hpp>
 
@@ -26,6 +27,7 @@
 #include "models/dry.hpp"
 #include "models/mixture.hpp"
 #include "solver/solver.hpp"
+#include "verification/cases.hpp"
 
 using namespace granfv;
 
@@ -150,6 +152,43 @@ int command_bench(const std::string& model, double cells_target, int steps, int 
   return bench_model<DryModel>(mesh, steps, order, json);
 }
 
+int command_verify(const std::string& name, double size, const std::string& variant, double dry_depth, bool csv,
+                   const std::string& cells_csv) {
+  using namespace verification;
+  const CaseInfo& info = find_case(name);
+  Variant v = find_variant(variant);
+  if (dry_depth >= 0) v.options.dry_depth = dry_depth;
+  const CaseResult r = run_case(name, size > 0 ? size : info.default_size, v.options, cells_csv);
+  if (csv) {
+    std::printf("case,variant,size,cells,steps,simulated_time,wall_s,l1,linf,front_error,front_cells,min_depth,mass_change\n");
+    std::printf("%s,%s,%g,%d,%ld,%.9g,%.6f,%.9e,%.9e,%.6e,%.4f,%.6e,%.3e\n", r.name.c_str(), v.name.c_str(), r.size, r.cells,
+                r.steps, r.simulated_time, r.wall_seconds, r.l1, r.linf, r.front_error, r.front_cells, r.min_depth,
+                r.mass_change);
+    return 0;
+  }
+  std::printf("%s (%s), variant %s, size %g m: %d triangles, %ld steps to t = %.6g s, %.3f s wall\n", r.name.c_str(),
+              info.description.c_str(), v.name.c_str(), r.size, r.cells, r.steps, r.simulated_time, r.wall_seconds);
+  std::printf("  relative L1(h) %.4e, relative Linf(h) %.4e, smallest depth %.3e, mass change %.2e\n", r.l1, r.linf,
+              r.min_depth, r.mass_change);
+  if (r.front_error >= 0)
+    std::printf("  %s: off by %.4g m (%.2f mean edge lengths)\n", info.front.c_str(), r.front_error, r.front_cells);
+  return 0;
+}
+
+int command_verify_list() {
+  std::printf("cases (default triangle size; chart sizes):\n");
+  for (const auto& c : verification::cases()) {
+    std::printf("  %-20s %s (%g m;", c.name.c_str(), c.description.c_str(), c.default_size);
+    for (double h : c.sizes) std::printf(" %g", h);
+    std::printf(")\n");
+  }
+  std::printf("variants (the first is the default scheme):\n");
+  for (const auto& v : verification::variants())
+    std::printf("  %-20s order %d, %s, %s, %d Gauss point(s) per edge\n", v.name.c_str(), v.options.order,
+                to_string(v.options.limiter), to_string(v.options.time_integrator), v.options.edge_gauss_points);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,6 +236,20 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", threads, "OpenMP threads");
   bench->add_option("--json", bench_json, "also write the result as JSON");
 
+  auto* verify = app.add_subcommand("verify", "run a verification case against its exact solution (docs/accuracy.md)");
+  std::string verify_case, verify_variant = verification::variants().front().name;
+  double verify_size = 0, verify_dry_depth = -1;
+  bool verify_csv = false, verify_list = false;
+  std::string verify_cells;
+  verify->add_option("case", verify_case, "the case (--list names them)");
+  verify->add_option("--size", verify_size, "triangle size [m] (default: the case's)");
+  verify->add_option("--variant", verify_variant, "scheme variant (--list names them)");
+  verify->add_option("--dry-depth", verify_dry_depth, "[numerics] dry_depth [m] for this run (default: the scheme's)");
+  verify->add_option("--threads", threads, "OpenMP threads");
+  verify->add_flag("--csv", verify_csv, "print a CSV header and row");
+  verify->add_option("--cells-out", verify_cells, "write each cell's depth, velocity and the exact values (CSV)");
+  verify->add_flag("--list", verify_list, "list the cases and variants");
+
   try {
     app.parse(static_cast<int>(cargs.size()), cargs.data());
   } catch (const CLI::ParseError& e) {
@@ -224,6 +277,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*info) return command_info(info_path);
+    if (*verify) {
+      if (verify_list) return command_verify_list();
+      if (verify_case.empty()) throw InputError("command line", "verify", "give a case (granfv verify --list names them)");
+      return command_verify(verify_case, verify_size, verify_variant, verify_dry_depth, verify_csv, verify_cells);
+    }
     if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_json);
     if (*run) {
       const Scene scene = read_scene(scene_path);

@@ -493,6 +493,9 @@ RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
     BoundaryCondition bc;
     bc.kind = spec.kind;
     bc.inflow = {spec.depth, spec.velocity[0], spec.velocity[1], spec.solid_fraction};
+    if (spec.kind == BoundaryKind::discharge) bc.inflow = {1.0, 0.0, 0.0, spec.solid_fraction};
+    bc.discharge = spec.discharge;
+    bc.depth = spec.depth;
     bcs.push_back(bc);
   }
   if (sc.model == "mixture") {

@@ -150,7 +150,11 @@ const toml::table* sub(const std::string& file, const toml::table& root, const s
 }
 
 BoundaryKind kind_of(const std::string& s) {
-  return s == "wall" ? BoundaryKind::wall : s == "outflow" ? BoundaryKind::outflow : BoundaryKind::inflow;
+  return s == "wall"          ? BoundaryKind::wall
+         : s == "outflow"     ? BoundaryKind::outflow
+         : s == "discharge"   ? BoundaryKind::discharge
+         : s == "fixed_depth" ? BoundaryKind::fixed_depth
+                              : BoundaryKind::inflow;
 }
 
 }  // namespace
@@ -316,6 +320,7 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   }
 
   // [boundaries]: mesh name = "wall" | "outflow" | { kind = "inflow", depth = .., velocity = [..] }
+  //   | { kind = "discharge", discharge = q } | { kind = "fixed_depth", depth = h }
   if (const toml::table* b = sub(path, root, "boundaries", false)) {
     for (const auto& [key, node] : *b) {
       const std::string name(key.str());
@@ -324,18 +329,23 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
         const std::string k = node.as_string()->get();
         if (k != "wall" && k != "outflow")
           throw InputError(path, "[boundaries] " + name,
-                           "expected \"wall\", \"outflow\" or an inflow table, found \"" + k + "\"" + line_of(node));
+                           "expected \"wall\", \"outflow\" or a table (kind = \"inflow\", \"discharge\" or \"fixed_depth\"), found \"" + k + "\"" + line_of(node));
         spec.kind = kind_of(k);
       } else if (node.is_table()) {
-        Section s(path, "boundaries." + name, node.as_table(), {"kind", "depth", "velocity", "solid_fraction"});
-        spec.kind = kind_of(s.string("kind", {"wall", "outflow", "inflow"}));
+        Section s(path, "boundaries." + name, node.as_table(), {"kind", "depth", "velocity", "solid_fraction", "discharge"});
+        spec.kind = kind_of(s.string("kind", {"wall", "outflow", "inflow", "discharge", "fixed_depth"}));
         if (spec.kind == BoundaryKind::inflow) {
           spec.depth = s.number("depth", 0.0, INFINITY, " m");
           const auto v = s.numbers("velocity", 2);
           if (v.empty()) s.fail("velocity", "missing (expected [u, v] in m/s)");
           spec.velocity = {v[0], v[1]};
-          spec.solid_fraction = s.number_or("solid_fraction", 0.0, 0.0, 1.0);
+        } else if (spec.kind == BoundaryKind::discharge) {
+          spec.discharge = s.number("discharge", 0.0, INFINITY, " m^2/s");
+        } else if (spec.kind == BoundaryKind::fixed_depth) {
+          spec.depth = s.number("depth", 0.0, INFINITY, " m");
         }
+        if (spec.kind == BoundaryKind::inflow || spec.kind == BoundaryKind::discharge)
+          spec.solid_fraction = s.number_or("solid_fraction", 0.0, 0.0, 1.0);
       } else {
         throw InputError(path, "[boundaries] " + name, "expected a string or a table, found " + describe(node) + line_of(node));
       }
@@ -362,8 +372,9 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   const double order = num.number_or("order", 2, 1, 2);
   if (order != 1 && order != 2) num.fail("order", "expected 1 or 2");
   o.order = static_cast<int>(order);
-  const std::string minmod = "minmod", rk2 = "ssp_rk2";
-  const std::string lim = num.string("limiter", {"minmod", "barth_jespersen", "none"}, &minmod);
+  const SchemeOptions defaults;
+  const std::string default_limiter = to_string(defaults.limiter), rk2 = to_string(defaults.time_integrator);
+  const std::string lim = num.string("limiter", {"minmod", "barth_jespersen", "none"}, &default_limiter);
   o.limiter = lim == "minmod" ? Limiter::minmod : lim == "barth_jespersen" ? Limiter::barth_jespersen : Limiter::none;
   const std::string ti = num.string("time_integrator", {"euler", "ssp_rk2", "ssp_rk3"}, &rk2);
   o.time_integrator = ti == "euler" ? TimeIntegrator::euler : ti == "ssp_rk2" ? TimeIntegrator::ssp_rk2 : TimeIntegrator::ssp_rk3;

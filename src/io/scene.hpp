@@ -30,7 +30,8 @@ struct InitialCondition {
 
 struct BoundarySpec {
   BoundaryKind kind = BoundaryKind::wall;
-  double depth = 0;
+  double depth = 0;      // inflow, fixed_depth
+  double discharge = 0;  // discharge: inward q per unit width [m²/s]
   std::array<double, 2> velocity{};
   double solid_fraction = 0;
 };

@@ -9,7 +9,7 @@ enum class TimeIntegrator { euler, ssp_rk2, ssp_rk3 };
 
 struct SchemeOptions {
   int order = 2;                       // 1: piecewise constant; 2: piecewise linear, limited
-  Limiter limiter = Limiter::minmod;
+  Limiter limiter = Limiter::barth_jespersen;  // the fastest for a given error (docs/accuracy.md)
   TimeIntegrator time_integrator = TimeIntegrator::ssp_rk2;
   int edge_gauss_points = 1;           // 1 (midpoint) or 2 (Gauss–Legendre) per edge
   double cfl = 0.45;                   // dt = cfl * min(inradius / local speed)

@@ -242,16 +242,37 @@ void Solver<Model>::compute_primitives(const double* U) {
 template <class Model>
 void Solver<Model>::ghost(const double* P, int e, double* G) const {
   // Ghost state at a boundary edge point: walls reflect the normal velocity, outflow copies,
-  // inflow prescribes.
+  // inflow prescribes; discharge sets the inward normal velocity q / h with the inside depth (no
+  // inflow into a dry cell), fixed_depth sets the depth and keeps the inside discharge.
   const auto& bc = conditions_[mesh_.edge_boundary[e]];
   for (int v = 0; v < NP; ++v) G[v] = P[v];
-  if (bc.kind == BoundaryKind::wall) {
-    const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
-    const double un = P[1] * nx + P[2] * ny;
-    G[1] = P[1] - 2 * un * nx;
-    G[2] = P[2] - 2 * un * ny;
-  } else if (bc.kind == BoundaryKind::inflow) {
-    for (int v = 0; v < NP; ++v) G[v] = bc.inflow[v];
+  const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
+  switch (bc.kind) {
+    case BoundaryKind::wall: {
+      const double un = P[1] * nx + P[2] * ny;
+      G[1] = P[1] - 2 * un * nx;
+      G[2] = P[2] - 2 * un * ny;
+      break;
+    }
+    case BoundaryKind::inflow:
+      for (int v = 0; v < NP; ++v) G[v] = bc.inflow[v];
+      break;
+    case BoundaryKind::discharge: {
+      const double un = P[0] > options_.dry_depth ? -bc.discharge / P[0] : 0.0;
+      G[1] = un * nx;
+      G[2] = un * ny;
+      for (int v = 3; v < NP; ++v) G[v] = bc.inflow[v];
+      break;
+    }
+    case BoundaryKind::fixed_depth:
+      if (bc.depth > 0.0) {
+        G[1] = P[1] * P[0] / bc.depth;
+        G[2] = P[2] * P[0] / bc.depth;
+      }
+      G[0] = bc.depth;
+      break;
+    case BoundaryKind::outflow:
+      break;
   }
 }
 
@@ -412,8 +433,9 @@ double Solver<Model>::compute_fluxes(const double* U) {
       // value (Larrouturou 1991): Y stays within its neighbours' range, so 0 <= Y <= 1 exactly
       constexpr int f = Model::fraction_component;
       int donor = H[0] >= 0.0 ? mesh_.edge_cells[e][0] : mesh_.edge_cells[e][1];
-      // through a wall or an outflow boundary the ghost is a copy of the inside cell
-      if (donor < 0 && conditions_[mesh_.edge_boundary[e]].kind != BoundaryKind::inflow) donor = mesh_.edge_cells[e][0];
+      // through a wall, outflow or fixed-depth boundary the ghost carries the inside cell's fraction
+      const BoundaryKind kind = donor < 0 ? conditions_[mesh_.edge_boundary[e]].kind : BoundaryKind::wall;
+      if (donor < 0 && kind != BoundaryKind::inflow && kind != BoundaryKind::discharge) donor = mesh_.edge_cells[e][0];
       double Y;
       if (donor >= 0) {
         const double m = U[donor];

@@ -13,11 +13,18 @@
 
 namespace granfv {
 
-enum class BoundaryKind { wall, outflow, inflow };
+// wall: reflecting; outflow: transmissive; inflow: a prescribed state; discharge: a prescribed
+// inward normal discharge per unit width with the depth taken from inside (a subcritical inlet);
+// fixed_depth: a prescribed depth with the inside's discharge (a subcritical outlet).
+enum class BoundaryKind { wall, outflow, inflow, discharge, fixed_depth };
 
 struct BoundaryCondition {
   BoundaryKind kind = BoundaryKind::wall;
-  std::array<double, 8> inflow{};  // primitive state (h, u, v, model extras) for inflow
+  // inflow: the primitive state (h, u, v, model extras); discharge: the extras (a transported
+  // fraction) of what comes in, with h = 1 and u = v = 0
+  std::array<double, 8> inflow{};
+  double discharge = 0.0;  // discharge: q [m²/s], inwards
+  double depth = 0.0;      // fixed_depth: h [m]
 };
 
 struct PhaseTimes {

@@ -38,7 +38,7 @@ check "bad scene value" 2 "bad_friction.toml: [model] basal_friction_angle: expe
   "$granfv" run "$work/bad_friction.toml" --out "$work/out_bad"
 [ -e "$work/out_bad" ] && { echo "FAIL: bad input created the output directory"; failed=$((failed + 1)); }
 printf '[mesh]\nfile = "'"$src"'/geo/chute_plain.geo"\n[mesh.parameters]\nsize_far = 0.05\n[model]\nkind = "dry"\nbasal_friction_angle = 20\n[initial]\nkind = "uniform"\ndepth = 0.01\n[time]\nend = 0.01\n[boundaries]\nwall = "sticky"\n' > "$work/bad_boundary.toml"
-check "bad boundary kind" 2 '[boundaries] wall: expected "wall", "outflow" or an inflow table, found "sticky"' \
+check "bad boundary kind" 2 '[boundaries] wall: expected "wall", "outflow" or a table (kind = "inflow", "discharge" or "fixed_depth"), found "sticky"' \
   "$granfv" run "$work/bad_boundary.toml" --out "$work/out_bad2"
 check "usage" 2 "scene is required" "$granfv" run
 

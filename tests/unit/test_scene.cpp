@@ -69,7 +69,7 @@ TEST(Scene, MinimalSceneTakesTheDefaults) {
   const Scene sc = read_scene(write_scene("good.toml", good));
   EXPECT_EQ(sc.numerics.order, 2);
   EXPECT_EQ(sc.numerics.cfl, 0.45);
-  EXPECT_EQ(sc.numerics.limiter, Limiter::minmod);
+  EXPECT_EQ(sc.numerics.limiter, Limiter::barth_jespersen);
   EXPECT_NEAR(sc.dry.basal_friction_angle, 20 * M_PI / 180, 1e-15);
 }
 

@@ -28,16 +28,18 @@ double mass(const Solver<DryModel>& s) {
 double bump(double x, double y) { return std::max(0.0, 0.3 - 2.0 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5))); }
 }  // namespace
 
-TEST(LakeAtRest, EmergedBumpWithDryIslandStaysExactFor1000Steps) {
-  // Well-balancing with a wet/dry front: w = 0.2 where wet, the bump's top (0.3) stays dry.
+TEST(LakeAtRest, EmergedAndImmersedBumpStayExactFor1000Steps) {
+  // Well-balancing with a wet/dry front: w = 0.2 where wet, the bump's top (0.3) stays dry; and
+  // with the bump under w = 0.5.
   const Mesh mesh = test::rectangle(0, 1, 0, 1, 0.04, bump);
+  for (const double level : {0.2, 0.5})
   for (int gp : {1, 2}) {
     SchemeOptions opt;
     opt.edge_gauss_points = gp;
     Solver<DryModel> s(mesh, ChuteProfile(), DryModel(), opt, walls(mesh));
     InitialCondition ic;
     ic.kind = "lake";
-    ic.level = 0.2;
+    ic.level = level;
     set_initial_state(s, ic);
     std::vector<double> h0(s.cons(0), s.cons(0) + s.n_cells());
     int dry = 0, partial = 0;
@@ -47,16 +49,20 @@ TEST(LakeAtRest, EmergedBumpWithDryIslandStaysExactFor1000Steps) {
       for (int n : mesh.cell_nodes[c]) bmax = std::max(bmax, mesh.node_b[n]);
       partial += h0[c] > 0.0 && bmax > 0.2;
     }
-    ASSERT_GT(dry, 10);
-    ASSERT_GT(partial, 10);
+    if (level < 0.3) {
+      ASSERT_GT(dry, 10);
+      ASSERT_GT(partial, 10);
+    } else {
+      ASSERT_EQ(dry, 0);
+    }
     for (int k = 0; k < 1000; ++k) s.step(1.0);
     double dh = 0, q = 0;
     for (int c = 0; c < s.n_cells(); ++c) {
       dh = std::max(dh, std::abs(s.cons(0)[c] - h0[c]));
       q = std::max(q, std::hypot(s.cons(1)[c], s.cons(2)[c]));
     }
-    EXPECT_LT(dh, 1e-13) << gp << " Gauss points";
-    EXPECT_LT(q, 1e-13) << gp << " Gauss points";
+    EXPECT_LT(dh, 1e-13) << gp << " Gauss points, level " << level;
+    EXPECT_LT(q, 1e-13) << gp << " Gauss points, level " << level;
   }
 }
 
@@ -128,33 +134,4 @@ TEST(Friction, UniformLayerStopsAtTheExactTime) {
   EXPECT_NEAR(P[1], 2.0 - decel * 2.0, 1e-10);
   while (s.time < 3.0) s.step(3.0 - s.time);
   for (int c = 0; c < s.n_cells(); ++c) ASSERT_EQ(s.cons(1)[c], 0.0);
-}
-
-TEST(DamBreak, DryBedRitterPositiveAndWithinTolerance) {
-  // Ritter: h0 = 1 m left of x0 = 5 m on a dry bed; exact h = (2 c0 - (x - x0)/t)^2 / (9 g).
-  const Mesh mesh = test::rectangle(0, 10, 0, 0.4, 0.05);
-  Solver<DryModel> s(mesh, ChuteProfile(), DryModel(), SchemeOptions{}, walls(mesh));
-  InitialCondition ic;
-  ic.kind = "dam_break";
-  ic.x0 = 5.0;
-  ic.depth_left = 1.0;
-  set_initial_state(s, ic);
-  double hmin = 0;
-  const double t_end = 0.5;
-  while (s.time < t_end) {
-    s.step(t_end - s.time);
-    for (int c = 0; c < s.n_cells(); ++c) hmin = std::min(hmin, s.cons(0)[c]);
-  }
-  EXPECT_GE(hmin, 0.0);
-  const double g = 9.81, c0 = std::sqrt(g);
-  double err = 0, norm = 0;
-  for (int c = 0; c < s.n_cells(); ++c) {
-    const double xi = (mesh.centroid_x[c] - 5.0) / t_end;
-    const double exact = xi <= -c0 ? 1.0 : xi >= 2 * c0 ? 0.0 : std::pow(2 * c0 - xi, 2) / (9 * g);
-    err += std::abs(s.cons(0)[c] - exact) * mesh.area[c];
-    norm += exact * mesh.area[c];
-  }
-  // second order with minmod on 5 cm triangles: 0.33 % measured (the dry front and the
-  // rarefaction's head carry most of it); the bound leaves a factor of two
-  EXPECT_LT(err / norm, 0.0066);
 }

@@ -1,0 +1,103 @@
+// The verification cases of src/verification/cases.cpp (exact solutions on gmsh unstructured
+// triangles) with the default scheme: error bounds at the CI resolution, dry fronts, shocks and
+// the hydraulic jump within two mean edge lengths, and the observed orders over three
+// resolutions. The bounds are the errors measured with `granfv verify CASE --size H` (quoted
+// beside each) with a margin of about 1.5; docs/accuracy.md has the full chart.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "verification/cases.hpp"
+
+using namespace granfv;
+using namespace granfv::verification;
+
+namespace {
+
+CaseResult run(const std::string& name, double size) {
+  const CaseResult r = run_case(name, size, SchemeOptions{});
+  EXPECT_GE(r.min_depth, 0.0) << name << " at " << size;
+  EXPECT_LT(std::abs(r.mass_change), 1e-12) << name << " at " << size;
+  return r;
+}
+
+// Least-squares slope of log L1 against log size.
+double observed_order(const std::string& name, const std::vector<double>& sizes) {
+  std::vector<double> x, y;
+  for (double s : sizes) {
+    x.push_back(std::log(s));
+    y.push_back(std::log(run(name, s).l1));
+  }
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mx += x[i] / x.size(), my += y[i] / x.size();
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  return sxy / sxx;
+}
+
+}  // namespace
+
+TEST(ExactCases, TheFirstChartVariantIsTheDefaultScheme) {
+  const SchemeOptions d, v = variants().front().options;
+  EXPECT_EQ(v.order, d.order);
+  EXPECT_EQ(v.limiter, d.limiter);
+  EXPECT_EQ(v.time_integrator, d.time_integrator);
+  EXPECT_EQ(v.edge_gauss_points, d.edge_gauss_points);
+  for (const auto& c : cases()) EXPECT_GE(c.sizes.size(), 4u) << c.name;
+}
+
+TEST(ExactCases, StokerBelowOnePercentAndShockInPlace) {
+  const CaseResult r = run("stoker", 0.05);
+  EXPECT_LT(r.l1, 0.01);  // the bound; measured 0.20 %
+  EXPECT_LT(r.l1, 0.003);
+  EXPECT_LE(r.front_cells, 2.0);  // shock position; measured 0.17
+}
+
+TEST(ExactCases, RitterWithinBoundAndDryFrontInPlace) {
+  const CaseResult r = run("ritter", 0.05);
+  EXPECT_LT(r.l1, 0.0037);        // measured 0.248 %
+  EXPECT_LE(r.front_cells, 2.0);  // h > 1 cm front; measured 0.69
+}
+
+TEST(ExactCases, GranularDamBreakWithinBoundAndFrontInPlace) {
+  const CaseResult r = run("granular_dam_break", 0.1);
+  EXPECT_LT(r.l1, 0.002);         // measured 0.132 %
+  EXPECT_LE(r.front_cells, 2.0);  // measured 1.73
+}
+
+TEST(ExactCases, SlidingCapWithinBoundAndFrontInPlace) {
+  const CaseResult r = run("sliding_cap", 0.1);
+  EXPECT_LT(r.l1, 0.021);         // measured 1.42 %
+  EXPECT_LE(r.front_cells, 2.0);  // h > 1 mm front; measured 1.48
+}
+
+TEST(ExactCases, ThackerOnePeriodWithinBound) {
+  const CaseResult r = run("thacker", 0.05);
+  EXPECT_LT(r.l1, 0.019);  // measured 1.28 %
+}
+
+TEST(ExactCases, SmoothVortexIsSecondOrder) {
+  EXPECT_GE(observed_order("vortex", {0.2, 0.1, 0.05}), 1.8);
+}
+
+TEST(ExactCases, FrontAndShockCasesConvergeAtLeastAtOrderPointEight) {
+  EXPECT_GE(observed_order("ritter", {0.2, 0.1, 0.05}), 0.8);
+  EXPECT_GE(observed_order("stoker", {0.2, 0.1, 0.05}), 0.8);
+  EXPECT_GE(observed_order("granular_dam_break", {0.4, 0.2, 0.1}), 0.8);
+  EXPECT_GE(observed_order("sliding_cap", {0.2, 0.1, 0.05}), 0.8);
+  EXPECT_GE(observed_order("thacker", {0.2, 0.1, 0.05}), 0.8);
+}
+
+TEST(ExactCases, SteadySubcriticalAndTranscriticalFlowsOverTheBump) {
+  const CaseResult sub = run("bump_subcritical", 0.2);
+  EXPECT_LT(sub.l1, 9e-5);  // measured 5.9e-5
+  const CaseResult trans = run("bump_transcritical", 0.2);
+  EXPECT_LT(trans.l1, 5.5e-4);  // measured 3.7e-4
+}
+
+TEST(ExactCases, HydraulicJumpWithinATenthOfAMetre) {
+  const CaseResult r = run("bump_jump", 0.1);
+  EXPECT_LT(r.front_error, 0.1);  // the bound: the jump within 0.1 m of 11.6656 m
+  EXPECT_LE(r.front_cells, 2.0);
+  EXPECT_LT(r.l1, 6.5e-4);  // measured 4.31e-4; the jump itself off by 0.033 m
+}
