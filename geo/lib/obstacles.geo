@@ -14,7 +14,8 @@
 //   ObstacleCone: cone_x, cone_y, cone_top_radius, cone_base_radius, cone_sides, obstacle_height
 // Each call appends its footprint loop to holes[] and its footprint curves to footprint_curves[],
 // and its surfaces to obstacle_surfaces[]. Then build the chute with Call ChuteWithObstacles;
-// (globals chute_length, chute_width, size_far, size_near, refine_distance).
+// (globals chute_length, chute_width, size_far, size_near, refine_distance; upper_end_inflow = 1
+// names the upslope end "inflow" instead of "wall").
 holes[] = {};
 footprint_curves[] = {};
 obstacle_surfaces[] = {};
@@ -151,7 +152,15 @@ Macro ChuteWithObstacles  // the chute rectangle with every obstacle'ob_s footpr
   Mesh.MeshSizeExtendFromBoundary = 0;
   Mesh.MeshSizeFromCurvature = 0;
   Mesh.Algorithm = 6;
-  Physical Curve("wall") = {side_right, side_left, top_end};
+  If (!Exists(upper_end_inflow))
+    upper_end_inflow = 0;
+  EndIf
+  If (upper_end_inflow)  // the upslope end as an "inflow" boundary
+    Physical Curve("wall") = {side_right, side_left};
+    Physical Curve("inflow") = {top_end};
+  Else
+    Physical Curve("wall") = {side_right, side_left, top_end};
+  EndIf
   Physical Curve("outflow") = {bottom_end};
   Physical Surface("chute") = {chute};
   Physical Surface("obstacle") = {obstacle_surfaces[]};

@@ -482,11 +482,7 @@ class Run {
 
 }  // namespace
 
-RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
-#ifdef _OPENMP
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
-#endif
-  const Mesh mesh = load_scene_mesh(sc);
+std::vector<BoundaryCondition> boundary_conditions(const Scene& sc, const Mesh& mesh) {
   std::vector<BoundaryCondition> bcs;
   for (const auto& name : mesh.boundary_names) {
     const BoundarySpec spec = sc.boundary_for(name, sc.mesh_file);
@@ -498,6 +494,15 @@ RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
     bc.depth = spec.depth;
     bcs.push_back(bc);
   }
+  return bcs;
+}
+
+RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
+#ifdef _OPENMP
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+#endif
+  const Mesh mesh = load_scene_mesh(sc);
+  std::vector<BoundaryCondition> bcs = boundary_conditions(sc, mesh);
   if (sc.model == "mixture") {
     Run<MixtureModel> run(sc, opt, mesh, MixtureModel(sc.mixture), std::move(bcs));
     return run.execute();

@@ -44,6 +44,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options);
 
 // The mesh of a scene, validated (used by run_scene and by tests).
 Mesh load_scene_mesh(const Scene& scene);
+// The scene's boundary condition for each of the mesh's boundary names (InputError if unmapped).
+std::vector<BoundaryCondition> boundary_conditions(const Scene& scene, const Mesh& mesh);
 
 // Cell average of f(x, y) over cell c by the midpoint rule on a 4x4 subdivision (16 points).
 template <class F>

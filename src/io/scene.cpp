@@ -173,6 +173,7 @@ BoundarySpec Scene::boundary_for(const std::string& mesh_name, const std::string
 }
 
 Scene read_scene(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw InputError(path, "", "is a directory, expected a scene .toml file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "", "cannot open the scene file");
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

@@ -308,28 +308,32 @@ void Solver<Model>::reconstruct() {
     double gw[2] = {0.0, 0.0};  // reconstructed surface gradient, for the bed source
     const bool wet = h > 0.0;
     const bool partial = partial_[c] != 0;
-    if (wet && second && !partial) {
+    // the surface w is reconstructed (order 1: constant, w = w*), so the depth at the edge points
+    // follows the bed: the well-balanced first order of Kurganov & Petrova (2007) too
+    if (wet && !partial) {
       double dw[3];
       double dq[NP][3];
-      for (int k = 0; k < 3; ++k) {
-        const int nb = mesh_.cell_neighbors[c][k];
-        if (nb >= 0) {
-          const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
-          dw[k] = other[NP] - wstar;
-          const bool nb_wet = other[0] > 0.0;
-          for (int v = 1; v < NP; ++v) dq[v][k] = nb_wet ? other[v] - P[v] : 0.0;
-        } else {  // ghost state by the boundary kind
-          double G[NP];
-          ghost(P, geo.edge[k], G);
-          dw[k] = G[0] - h;
-          for (int v = 1; v < NP; ++v) dq[v][k] = G[v] - P[v];
+      double g0x = 0.0, g0y = 0.0;
+      if (second) {
+        for (int k = 0; k < 3; ++k) {
+          const int nb = mesh_.cell_neighbors[c][k];
+          if (nb >= 0) {
+            const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
+            dw[k] = other[NP] - wstar;
+            const bool nb_wet = other[0] > 0.0;
+            for (int v = 1; v < NP; ++v) dq[v][k] = nb_wet ? other[v] - P[v] : 0.0;
+          } else {  // ghost state by the boundary kind
+            double G[NP];
+            ghost(P, geo.edge[k], G);
+            dw[k] = G[0] - h;
+            for (int v = 1; v < NP; ++v) dq[v][k] = G[v] - P[v];
+          }
         }
+        if (ngp == 1)
+          limited_gradient<3>(limiter, geo.stencil, dw, px, py, g0x, g0y);
+        else
+          limited_gradient<6>(limiter, geo.stencil, dw, px, py, g0x, g0y);
       }
-      double g0x, g0y;
-      if (ngp == 1)
-        limited_gradient<3>(limiter, geo.stencil, dw, px, py, g0x, g0y);
-      else
-        limited_gradient<6>(limiter, geo.stencil, dw, px, py, g0x, g0y);
       // depths at the vertices; where the surface would fall below the bed, move the plane so the
       // vertex depths stay >= 0 with the same mean (positivity, Bryson et al. 2011 sect. 2.2)
       double positive_sum = 0.0;
@@ -355,7 +359,7 @@ void Solver<Model>::reconstruct() {
       } else {
         gw[0] = g0x, gw[1] = g0y;
       }
-      for (int v = 1; v < NP; ++v) {
+      for (int v = 1; second && v < NP; ++v) {
         const double d[3] = {dq[v][0], dq[v][1], dq[v][2]};
         if (ngp == 1)
           limited_gradient<3>(limiter, geo.stencil, d, px, py, grad[v][0], grad[v][1]);

@@ -52,6 +52,7 @@ std::string error_of(const std::string& text) {
 TEST(Scene, ShippedScenesParse) {
   int chute = 0;
   for (const auto& entry : std::filesystem::directory_iterator(test::source_path("scenes"))) {
+    if (entry.is_directory()) continue;
     const Scene sc = read_scene(entry.path().string());
     EXPECT_EQ(sc.name, entry.path().stem().string());
     EXPECT_EQ(sc.chute.size(), 3u) << sc.name;
@@ -63,6 +64,14 @@ TEST(Scene, ShippedScenesParse) {
     }
   }
   EXPECT_EQ(chute, 6);
+  int stress = 0;  // the stress suite's scenes (tests/stress)
+  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("scenes/stress"))) {
+    const Scene sc = read_scene(entry.path().string());
+    EXPECT_EQ(sc.name, "stress_" + entry.path().stem().string());
+    ++stress;
+  }
+  EXPECT_GE(stress, 8);
+  EXPECT_THROW(read_scene(test::source_path("scenes")), InputError);
 }
 
 TEST(Scene, MinimalSceneTakesTheDefaults) {

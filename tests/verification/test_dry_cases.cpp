@@ -32,9 +32,11 @@ TEST(LakeAtRest, EmergedAndImmersedBumpStayExactFor1000Steps) {
   // Well-balancing with a wet/dry front: w = 0.2 where wet, the bump's top (0.3) stays dry; and
   // with the bump under w = 0.5.
   const Mesh mesh = test::rectangle(0, 1, 0, 1, 0.04, bump);
+  for (const int order : {1, 2})
   for (const double level : {0.2, 0.5})
   for (int gp : {1, 2}) {
     SchemeOptions opt;
+    opt.order = order;
     opt.edge_gauss_points = gp;
     Solver<DryModel> s(mesh, ChuteProfile(), DryModel(), opt, walls(mesh));
     InitialCondition ic;
@@ -61,8 +63,8 @@ TEST(LakeAtRest, EmergedAndImmersedBumpStayExactFor1000Steps) {
       dh = std::max(dh, std::abs(s.cons(0)[c] - h0[c]));
       q = std::max(q, std::hypot(s.cons(1)[c], s.cons(2)[c]));
     }
-    EXPECT_LT(dh, 1e-13) << gp << " Gauss points, level " << level;
-    EXPECT_LT(q, 1e-13) << gp << " Gauss points, level " << level;
+    EXPECT_LT(dh, 1e-13) << "order " << order << ", " << gp << " Gauss points, level " << level;
+    EXPECT_LT(q, 1e-13) << "order " << order << ", " << gp << " Gauss points, level " << level;
   }
 }
 
