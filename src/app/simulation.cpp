@@ -530,10 +530,13 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
   for (double v : {ic.center[0], ic.center[1], ic.radius, ic.offset, ic.x0, ic.depth_left, ic.depth_right, ic.level, ic.depth,
                    ic.velocity[0], ic.velocity[1]})
     h.number(v);
-  for (const auto& [name, b] : sc.boundaries) h.text(name), h.integer(static_cast<int>(b.kind)), h.number(b.depth);
+  for (const auto& [name, b] : sc.boundaries)
+    h.text(name), h.integer(static_cast<int>(b.kind)), h.number(b.depth), h.number(b.discharge), h.number(b.velocity[0]),
+        h.number(b.velocity[1]), h.number(b.solid_fraction);
   const auto& o = sc.numerics;
   h.integer(o.order), h.integer(static_cast<int>(o.limiter)), h.integer(static_cast<int>(o.time_integrator));
   h.integer(o.edge_gauss_points), h.number(o.cfl), h.number(o.desingularisation_depth), h.number(o.dry_depth);
+  h.number(o.speed_limit_depth);
   h.integer(o.draining), h.integer(o.wet_dry_reconstruction), h.integer(o.rest_preserving);
   h.number(sc.output_interval);
   for (double t : sc.output_times) h.number(t);

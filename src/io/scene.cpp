@@ -368,7 +368,7 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   // [numerics]
   Section num(path, "numerics", sub(path, root, "numerics", false),
               {"order", "limiter", "time_integrator", "edge_gauss_points", "cfl", "desingularisation_depth", "draining",
-               "wet_dry_reconstruction", "rest_preserving", "dry_depth", "max_speed", "active_set"});
+               "wet_dry_reconstruction", "rest_preserving", "dry_depth", "speed_limit_depth", "max_speed", "active_set"});
   auto& o = sc.numerics;
   const double order = num.number_or("order", 2, 1, 2);
   if (order != 1 && order != 2) num.fail("order", "expected 1 or 2");
@@ -382,10 +382,11 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   const double gp = num.number_or("edge_gauss_points", 1, 1, 2);
   if (gp != 1 && gp != 2) num.fail("edge_gauss_points", "expected 1 or 2");
   o.edge_gauss_points = static_cast<int>(gp);
-  o.cfl = num.number_or("cfl", 0.45, 1e-6, 1.0, "", true);
-  o.desingularisation_depth = num.number_or("desingularisation_depth", 1e-5, 0.0, 1.0, " m");
-  o.dry_depth = num.number_or("dry_depth", 1e-5, 0.0, 1.0, " m");
-  o.max_speed = num.number_or("max_speed", 1000.0, 1e-9, INFINITY, " m/s");
+  o.cfl = num.number_or("cfl", defaults.cfl, 1e-6, 1.0, "", true);
+  o.desingularisation_depth = num.number_or("desingularisation_depth", defaults.desingularisation_depth, 0.0, 1.0, " m");
+  o.dry_depth = num.number_or("dry_depth", defaults.dry_depth, 0.0, 1.0, " m");
+  o.speed_limit_depth = num.number_or("speed_limit_depth", defaults.speed_limit_depth, 0.0, 1.0, " m");
+  o.max_speed = num.number_or("max_speed", defaults.max_speed, 1e-9, INFINITY, " m/s");
   o.draining = num.boolean("draining", true);
   o.wet_dry_reconstruction = num.boolean("wet_dry_reconstruction", true);
   o.rest_preserving = num.boolean("rest_preserving", true);

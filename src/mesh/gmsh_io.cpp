@@ -24,21 +24,18 @@ class GmshSession {
 #ifdef _OPENMP
     threads_ = omp_get_max_threads();  // gmsh sets OpenMP's thread count: restored on finalize
 #endif
-    args_.push_back("granfv");
-    for (const auto& [name, value] : parameters) {
-      std::ostringstream v;
-      v.precision(17);
-      v << value;
-      args_.insert(args_.end(), {"-setnumber", name, v.str()});
-    }
-    std::vector<char*> argv;
-    for (auto& a : args_) argv.push_back(a.data());
-    gmsh::initialize(static_cast<int>(argv.size()), argv.data(), false);
+    char name[] = "granfv";
+    char* argv[] = {name};
+    gmsh::initialize(1, argv, false);
     gmsh::option::setNumber("General.Terminal", 0);
     gmsh::option::setNumber("General.Verbosity", 1);
     // gmsh 4.8 keeps the ONELAB parameters that DefineConstant creates from one session to the
-    // next within a process, and they win over the .geo's defaults: start from none
+    // next within a process, and they win over the .geo's defaults: start from none. The
+    // parameters go in as ONELAB numbers, which DefineConstant[x = {.., Name "x"}] takes: not as
+    // -setnumber arguments, which gmsh keeps for the rest of the process (a later mesh without
+    // them would still get them).
     gmsh::onelab::clear();
+    for (const auto& [key, value] : parameters) gmsh::onelab::setNumber(key, {value});
   }
   ~GmshSession() {
     gmsh::finalize();
@@ -50,7 +47,6 @@ class GmshSession {
   GmshSession& operator=(const GmshSession&) = delete;
 
  private:
-  std::vector<std::string> args_;
   int threads_ = 1;
 };
 

@@ -15,6 +15,7 @@ struct SchemeOptions {
   double cfl = 0.45;                   // dt = cfl * min(inradius / local speed)
   double desingularisation_depth = 1e-5;  // [m] u = sqrt(2) h q / sqrt(h^4 + max(h^4, eps^4))
   double dry_depth = 1e-5;             // [m] below it a cell keeps its mass but no momentum (GeoClaw's dry tolerance)
+  double speed_limit_depth = 1e-4;     // [m] thinner cells: |u| <= the neighbours' largest |u| + 2c (0: off)
   double max_speed = 1000.0;           // [m/s] a faster cell stops the run as non-physical
   bool draining = true;                // limit outflow to the cell's content (Bollermann et al. 2013)
   bool wet_dry_reconstruction = true;  // flat surface in partially flooded cells (Liu et al. 2018)

@@ -482,6 +482,28 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
 }
 
 template <class Model>
+void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
+  // A thin cell may not outrun its neighbourhood: |u| <= max over the cell and its neighbours,
+  // at the stage's start, of |u| + 2 c, the largest speed a Riemann problem between those states
+  // reaches (the front of a rarefaction into a dry bed, Ritter). Momentum, not mass, is clipped.
+  auto bound = [&](int k) {
+    const double* P = &cell_[static_cast<std::size_t>(k) * NS];
+    return P[0] > 0.0 ? std::hypot(P[1], P[2]) + 2.0 * model_.celerity(P, slope_[k].cos_zeta) : 0.0;
+  };
+  double limit = bound(c);
+  for (int nb : mesh_.cell_neighbors[c])
+    if (nb >= 0) limit = std::max(limit, bound(nb));
+  const double M = model_.inertial_mass(Uc);
+  const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y];
+  const double q = std::hypot(qx, qy);
+  if (q > limit * M) {
+    const double scale = limit * M / q;
+    Uc[Model::momentum_x] = qx * scale;
+    Uc[Model::momentum_y] = qy * scale;
+  }
+}
+
+template <class Model>
 double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
   const int n = mesh_.n_cells;
   const bool draining = options_.draining;
@@ -537,6 +559,7 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       const double before = Uc[frac];
       model_.implicit_step(Uc, u, slope_[c], (1.0 - a0) * dt);
       if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - before) * mesh_.area[c];
+      if (h >= options_.dry_depth && h < options_.speed_limit_depth) limit_thin_speed(c, Uc);
     }
     for (int v = 0; v < NC; ++v) {
       Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];

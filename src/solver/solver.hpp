@@ -90,6 +90,7 @@ class Solver {
   // returns the area integral of the implicit change of the transported fraction
   double update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
   void ghost(const double* P, int e, double* G) const;
+  void limit_thin_speed(int c, double* Uc) const;  // numerics.speed_limit_depth
   [[noreturn]] void fail(int c, const std::string& what);
 
   const Mesh& mesh_;

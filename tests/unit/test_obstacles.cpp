@@ -166,3 +166,14 @@ TEST(Obstacles, VerticalFacesAndOverhangsAreRejectedByName) {
     EXPECT_NE(std::string(e.what()).find("folds over in projection (an overhang?)"), std::string::npos) << e.what();
   }
 }
+
+TEST(Obstacles, ParametersOfOneMeshDoNotLeakIntoTheNext) {
+  // a parameter given to one mesh (0.2 mm ramps) must not reach the next mesh of the process,
+  // which takes the .geo's default (2 mm)
+  auto smallest_inradius = [](const Mesh& m) { return *std::min_element(m.inradius.begin(), m.inradius.end()); };
+  const std::string geo = test::source_path("geo/stress_obstacle.geo");
+  const Mesh steep = build_mesh(mesh_geo(geo, {{"ramp_width", 0.0002}}));
+  const Mesh authored = build_mesh(mesh_geo(geo, {}));
+  EXPECT_LT(smallest_inradius(steep), 1e-4);
+  EXPECT_GT(smallest_inradius(authored), 5e-4);
+}
