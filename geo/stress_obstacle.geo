@@ -1,6 +1,8 @@
 // A channel with one obstacle for the stress suite (tests/stress, docs/stability.md): a block
 // (obstacle_kind 0) whose faces are ramps of width ramp_width (2 mm as authored; 0.2 mm is
-// the 10x steeper variant), or a wedge of half-angle wedge_half_angle (obstacle_kind 1).
+// the 10x steeper variant), a tetrahedral wedge of half-angle wedge_half_angle (obstacle_kind 1),
+// or a vertical-faced wedge (obstacle_kind 2: a frustum on a triangle, apex upslope, faces as
+// ramp_width ramps), the wall of the oblique-shock case.
 // The upslope end is an "inflow" boundary, the downslope end "outflow".
 DefineConstant[
   chute_length = {1.0, Name "chute_length"},
@@ -21,6 +23,11 @@ upper_end_inflow = 1;
 If (obstacle_kind == 0)
   block_x = obstacle_x; block_y = 0; block_length = block_size; block_width = block_size; block_angle = 0;
   Call ObstacleBlock;
+ElseIf (obstacle_kind == 2)
+  ob_t = Tan(wedge_half_angle * Pi / 180);
+  top_x[] = {obstacle_x, obstacle_x + wedge_length, obstacle_x + wedge_length};
+  top_y[] = {0, -wedge_length * ob_t, wedge_length * ob_t};
+  Call ObstacleFrustum;
 Else
   wedge_apex_x = obstacle_x; wedge_y = 0; wedge_base_length = wedge_length;
   wedge_back_width = 2 * wedge_length * Tan(wedge_half_angle * Pi / 180);

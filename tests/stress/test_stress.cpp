@@ -166,6 +166,28 @@ TEST(Stress, GranularLayerAgainstABlockStaysExactlyAtRestFor10Seconds) {
   }
 }
 
+// 6. A heap with a sloping surface, below its friction angle, for 10 s.
+TEST(Stress, HeapBelowItsFrictionAngleStaysExactlyAtRestFor10Seconds) {
+  const Scene sc = stress_scene("heap_cap", {{"size_far", 0.03}});
+  Case c(sc);
+  Solver<DryModel>& s = *c.solver;
+  const std::vector<double> h0(s.cons(0), s.cons(0) + s.n_cells());
+  run_watched(s, 10.0);
+  for (int k = 0; k < s.n_cells(); ++k) {
+    ASSERT_EQ(s.cons(1)[k], 0.0) << k;
+    ASSERT_EQ(s.cons(0)[k], h0[k]) << k;
+  }
+  // without numerics.rest_preserving the central-upwind diffusion moves the resting heap's mass
+  Scene naive_scene = sc;
+  naive_scene.numerics.rest_preserving = false;
+  Case naive(naive_scene);
+  run_watched(*naive.solver, 2.0);
+  double moved = 0;
+  for (int k = 0; k < s.n_cells(); ++k) moved = std::max(moved, std::abs(naive.solver->cons(0)[k] - h0[k]));
+  RecordProperty("naive_depth_change", std::to_string(moved));
+  EXPECT_GT(moved, 1e-4);
+}
+
 // 3. Vacuum behind obstacles at high Froude number.
 TEST(Stress, GrainFreeRegionBehindABlockStaysEmptyWithoutOvershoot) {
   const Scene sc = stress_scene("vacuum_block", {{"size_far", 0.01}, {"size_near", 0.004}});
@@ -351,5 +373,52 @@ TEST(Stress, DamBreakOnSliversGradedAndAnisotropicMeshesIsStable) {
     // Ritter: no speed above 2 sqrt(g h0)
     const Watch w = run_watched(*c.solver, sc.end_time, {2 * std::sqrt(g * 0.1)});
     EXPECT_GT(w.max_speed, 1.0) << "mesh_kind " << kind;
+  }
+}
+
+// 10. An oblique shock at a wedge: angle and depth ratio against theory (references.md).
+TEST(Stress, ObliqueShockAtAWedgeStandsAtTheTheoreticalAngle) {
+  const double h1 = 0.01, F1 = 3.0;
+  for (const double theta_deg : {10.0, 20.0}) {
+    Scene sc = stress_scene("oblique_shock", {{"size_far", 0.012}, {"size_near", 0.004}});
+    for (auto& p : sc.geo_parameters)
+      if (p.first == "wedge_half_angle") p.second = theta_deg;
+    Case c(sc);
+    const double u1 = F1 * std::sqrt(g * h1);  // horizontal chute
+    run_watched(*c.solver, end_time(sc, 0.9), {u1 + std::sqrt(2 * g * (h1 + 0.1))});
+    // theory: the weak shock, tan(beta - theta) = tan(beta) h1/h2, h2/h1 = (sqrt(1 + 8 Fn²) - 1)/2
+    const double theta = theta_deg * deg;
+    auto ratio = [&](double beta) { return (std::sqrt(1 + 8 * std::pow(F1 * std::sin(beta), 2)) - 1) / 2; };
+    double lo = std::asin(1 / F1) + 1e-9, hi = lo + 0.5;  // the weak branch lies just above the Mach angle
+    auto residual = [&](double beta) { return std::tan(beta - theta) - std::tan(beta) / ratio(beta); };
+    for (int k = 0; k < 200; ++k) ((residual(0.5 * (lo + hi)) < 0) ? lo : hi) = 0.5 * (lo + hi);
+    const double beta = 0.5 * (lo + hi), h2 = h1 * ratio(beta);
+    // measured: per station x - apex = d in [0.04, 0.14] m on both sides, the outermost cell
+    // deeper than (h1 + h2)/2; beta from the least-squares line through the apex
+    const Mesh& m = c.mesh;
+    // the wall the flow meets is the footprint: the top triangle offset by the 2 mm ramps, whose
+    // mitred apex lies 2 mm / sin(theta) upslope of the top's
+    const double apex = 0.3 - 0.002 / std::sin(theta), threshold = 0.5 * (h1 + h2);
+    double syd = 0, sdd = 0, h2_sum = 0;
+    int h2_n = 0;
+    for (int side : {-1, 1})
+      for (double d = 0.04; d <= 0.14 + 1e-9; d += 0.01) {
+        double y_shock = 0;
+        for (int k = 0; k < m.n_cells; ++k) {
+          const double x = m.centroid_x[k] - apex, y = side * m.centroid_y[k];
+          if (std::abs(x - d) > 0.005 || y < x * std::tan(theta) + 0.006) continue;
+          const double h = c.solver->depth(k);
+          if (h > threshold) y_shock = std::max(y_shock, y);
+          // between the wall and the shock, away from both: the shocked state
+          if (y < x * std::tan(theta) + 0.5 * x * (std::tan(beta) - std::tan(theta))) h2_sum += h, ++h2_n;
+        }
+        syd += y_shock * d, sdd += d * d;
+      }
+    const double measured = std::atan(syd / sdd);
+    RecordProperty("beta_" + std::to_string(int(theta_deg)), std::to_string(measured / deg));
+    EXPECT_NEAR(measured / deg, beta / deg, 1.5) << "half-angle " << theta_deg;
+    ASSERT_GT(h2_n, 10);
+    RecordProperty("ratio_" + std::to_string(int(theta_deg)), std::to_string(h2_sum / h2_n / h1) + " theory " + std::to_string(h2 / h1));
+    EXPECT_NEAR(h2_sum / h2_n / h1, h2 / h1, 0.05 * h2 / h1) << "half-angle " << theta_deg << ", theory beta " << beta / deg;
   }
 }
