@@ -196,14 +196,20 @@ const std::vector<CaseInfo>& cases() {
   return list;
 }
 
-const CaseInfo& find_case(const std::string& name) {
+namespace {
+// The entry of a list by name, or an InputError that lists the names.
+template <class T>
+const T& find_named(const std::vector<T>& list, const std::string& name, const std::string& what) {
   std::string all;
-  for (const auto& c : cases()) {
-    if (c.name == name) return c;
-    all += (all.empty() ? "" : ", ") + c.name;
+  for (const auto& entry : list) {
+    if (entry.name == name) return entry;
+    all += (all.empty() ? "" : ", ") + entry.name;
   }
-  throw InputError("verify", "case", "unknown case \"" + name + "\" (expected one of: " + all + ")");
+  throw InputError("verify", what, "unknown " + what + " \"" + name + "\" (expected one of: " + all + ")");
 }
+}  // namespace
+
+const CaseInfo& find_case(const std::string& name) { return find_named(cases(), name, "case"); }
 
 const std::vector<Variant>& variants() {
   static const std::vector<Variant> list = [] {
@@ -227,14 +233,7 @@ const std::vector<Variant>& variants() {
   return list;
 }
 
-const Variant& find_variant(const std::string& name) {
-  std::string all;
-  for (const auto& v : variants()) {
-    if (v.name == name) return v;
-    all += (all.empty() ? "" : ", ") + v.name;
-  }
-  throw InputError("verify", "variant", "unknown variant \"" + name + "\" (expected one of: " + all + ")");
-}
+const Variant& find_variant(const std::string& name) { return find_named(variants(), name, "variant"); }
 
 CaseResult run_case(const std::string& name, double size, const SchemeOptions& options, const std::string& cells_csv) {
   Setup s = make_setup(name, size);

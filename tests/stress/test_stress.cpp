@@ -235,9 +235,7 @@ TEST(Stress, ThinLayersWithFiniteMomentaNeitherBlowUpNorCollapseTheTimeStep) {
   DryModel::Parameters p;
   p.basal_friction_angle = 30 * deg;
   const ChuteProfile plane({ChuteSegment{1.0, 40 * deg, 40 * deg}});
-  std::vector<BoundaryCondition> bc;
-  for (const auto& name : mesh.boundary_names)
-    bc.push_back({name == "outflow" ? BoundaryKind::outflow : BoundaryKind::wall, {}});
+  const std::vector<BoundaryCondition> bc = test::walls_and_outflow(mesh);
   auto run = [&](double dry_depth, double desingularisation_depth, double dt_ratio) {
     SchemeOptions opt;
     opt.dry_depth = dry_depth;
@@ -278,34 +276,8 @@ TEST(Stress, DamBreaksWithRatioOneMillionAndOntoDryBed) {
   }
 }
 
-// 6. Deceleration never reverses the flow.
-TEST(Stress, FrictionStopsALayerWithoutReversingIt) {
-  const Mesh mesh = test::rectangle(0, 1, 0, 0.2, 0.05, nullptr, {"wall", "outflow", "wall", "outflow"});
-  DryModel::Parameters p;
-  p.basal_friction_angle = 24 * deg;
-  const ChuteProfile plane({ChuteSegment{10.0, 20 * deg, 20 * deg}});
-  std::vector<BoundaryCondition> bc;
-  for (const auto& name : mesh.boundary_names)
-    bc.push_back({name == "outflow" ? BoundaryKind::outflow : BoundaryKind::wall, {}});
-  Solver<DryModel> s(mesh, plane, DryModel(p), SchemeOptions{}, bc);
-  InitialCondition ic;
-  ic.kind = "uniform";
-  ic.depth = 0.05;
-  ic.velocity = {2.0, 0.0};
-  set_initial_state(s, ic);
-  std::vector<double> previous(s.cons(1), s.cons(1) + s.n_cells());
-  int reversed = 0, grew = 0;
-  run_watched<DryModel>(s, 10.0, {2.0}, [&](const Solver<DryModel>& st) {
-    for (int c = 0; c < st.n_cells(); ++c) {
-      reversed += st.cons(1)[c] < 0.0;
-      grew += st.cons(1)[c] > previous[c];
-      previous[c] = st.cons(1)[c];
-    }
-  });
-  EXPECT_EQ(reversed, 0);
-  EXPECT_EQ(grew, 0);
-  for (int c = 0; c < s.n_cells(); ++c) EXPECT_EQ(s.cons(1)[c], 0.0);
-}
+// 6. Deceleration never reversing the flow: Friction.UniformLayerStopsAtTheExactTimeWithoutReversing
+// (tests/verification) checks it step by step on the layer of references.md.
 
 // 7. Lift-off over a convex bend.
 TEST(Stress, LiftOffOverAConvexBendStaysFiniteAndPositive) {

@@ -7,6 +7,7 @@
 
 #include "mesh/gmsh_io.hpp"
 #include "mesh/mesh.hpp"
+#include "solver/solver.hpp"
 
 namespace granfv::test {
 
@@ -17,6 +18,13 @@ inline Mesh rectangle(double x0, double x1, double y0, double y1, double size,
   if (bed)
     for (auto& n : raw.nodes) n[2] = bed(n[0], n[1]);
   return build_mesh(raw);
+}
+
+// One condition per mesh boundary name: "outflow" is transmissive, every other name a wall.
+inline std::vector<BoundaryCondition> walls_and_outflow(const Mesh& m) {
+  std::vector<BoundaryCondition> bc;
+  for (const auto& name : m.boundary_names) bc.push_back({name == "outflow" ? BoundaryKind::outflow : BoundaryKind::wall, {}});
+  return bc;
 }
 
 inline std::string source_path(const std::string& rel) { return std::string(GRANFV_SOURCE_DIR) + "/" + rel; }

@@ -112,17 +112,15 @@ TEST(Friction, HeapBelowItsFrictionAngleStaysExactlyAtRest) {
   }
 }
 
-TEST(Friction, UniformLayerStopsAtTheExactTime) {
+TEST(Friction, UniformLayerStopsAtTheExactTimeWithoutReversing) {
   // references.md: zeta = 20, delta = 24 degrees, u0 = 2 m/s decelerates at
-  // g cos zeta (tan delta - tan zeta) and stops after 2.66997 s; then stays at rest.
+  // g cos zeta (tan delta - tan zeta) and stops after 2.66997 s; then stays at rest. At no step
+  // does any cell's momentum grow or change sign (stress case 6, docs/stability.md).
   const Mesh mesh = test::rectangle(0, 1, 0, 0.2, 0.05, nullptr, {"wall", "outflow", "wall", "outflow"});
   DryModel::Parameters p;
   p.basal_friction_angle = 24 * deg;
   const ChuteProfile plane({ChuteSegment{10.0, 20 * deg, 20 * deg}});
-  std::vector<BoundaryCondition> bc(mesh.boundary_names.size());
-  for (std::size_t i = 0; i < bc.size(); ++i)
-    bc[i].kind = mesh.boundary_names[i] == "outflow" ? BoundaryKind::outflow : BoundaryKind::wall;
-  Solver<DryModel> s(mesh, plane, DryModel(p), SchemeOptions{}, bc);
+  Solver<DryModel> s(mesh, plane, DryModel(p), SchemeOptions{}, test::walls_and_outflow(mesh));
   InitialCondition ic;
   ic.kind = "uniform";
   ic.depth = 0.05;
@@ -130,10 +128,24 @@ TEST(Friction, UniformLayerStopsAtTheExactTime) {
   set_initial_state(s, ic);
   const double decel = 9.81 * std::cos(20 * deg) * (std::tan(24 * deg) - std::tan(20 * deg));
   EXPECT_NEAR(2.0 / decel, 2.66997, 1e-5);
-  while (s.time < 2.0) s.step(2.0 - s.time);
+  std::vector<double> previous(s.cons(1), s.cons(1) + s.n_cells());
+  int reversed = 0, grew = 0;
+  auto advance_to = [&](double t) {
+    while (s.time < t) {
+      s.step(t - s.time);
+      for (int c = 0; c < s.n_cells(); ++c) {
+        reversed += s.cons(1)[c] < 0.0;
+        grew += s.cons(1)[c] > previous[c];
+        previous[c] = s.cons(1)[c];
+      }
+    }
+  };
+  advance_to(2.0);
   double P[3];
   s.primitive(s.n_cells() / 2, P);
   EXPECT_NEAR(P[1], 2.0 - decel * 2.0, 1e-10);
-  while (s.time < 3.0) s.step(3.0 - s.time);
+  advance_to(10.0);
   for (int c = 0; c < s.n_cells(); ++c) ASSERT_EQ(s.cons(1)[c], 0.0);
+  EXPECT_EQ(reversed, 0);
+  EXPECT_EQ(grew, 0);
 }
