@@ -2,7 +2,7 @@
 //   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]...
 //   granfv info MSH
 //   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet]
-//   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--json FILE]
+//   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--limiter L] [--json FILE]
 //   granfv verify [CASE] [--size H] [--variant NAME] [--dry-depth D] [--speed-limit-depth D] [--threads N] [--csv]
 //                 [--cells-out CSV] [--list]
 // Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM).
@@ -103,10 +103,11 @@ Solver<MixtureModel> bench_solver(const Mesh& mesh, const ChuteProfile& chute, c
 }
 
 template <class Model>
-int bench_model(const Mesh& mesh, int steps, int order, const std::string& json) {
+int bench_model(const Mesh& mesh, int steps, int order, Limiter limiter, const std::string& json) {
   // A fully wet square with a smooth surface perturbation: every cell does the full work.
   SchemeOptions opt;
   opt.order = order;
+  opt.limiter = limiter;
   const ChuteProfile chute({ChuteSegment{1.0, 30.0 * M_PI / 180, 30.0 * M_PI / 180}});
   Solver<Model> solver = bench_solver<Model>(mesh, chute, opt);
   for (int c = 0; c < mesh.n_cells; ++c) {
@@ -125,8 +126,8 @@ int bench_model(const Mesh& mesh, int steps, int order, const std::string& json)
 #ifdef _OPENMP
   threads = omp_get_max_threads();
 #endif
-  std::printf("bench %s model, order %d, ssp_rk2, %d cells, %d steps, %d thread(s)\n", Model::name, order, mesh.n_cells,
-              steps, threads);
+  std::printf("bench %s model, order %d, %s, ssp_rk2, %d cells, %d steps, %d thread(s)\n", Model::name, order,
+              to_string(limiter), mesh.n_cells, steps, threads);
   std::printf("  wall %.3f s, %.1f ns per cell-step, %.3g cell-steps per second\n", wall, 1e9 * wall / cs, cs / wall);
   for (int i = 0; i < PhaseTimes::n; ++i)
     std::printf("  %-12s %7.1f ns per cell-step\n", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
@@ -136,8 +137,8 @@ int bench_model(const Mesh& mesh, int steps, int order, const std::string& json)
   if (!json.empty()) {
     FILE* f = std::fopen(json.c_str(), "w");
     if (!f) throw InputError(json, "", "cannot write the benchmark file");
-    std::fprintf(f, "{\"model\": \"%s\", \"order\": %d, \"cells\": %d, \"steps\": %d, \"threads\": %d, \"wall_s\": %.6f, "
-                    "\"ns_per_cell_step\": %.3f", Model::name, order, mesh.n_cells, steps, threads, wall, 1e9 * wall / cs);
+    std::fprintf(f, "{\"model\": \"%s\", \"order\": %d, \"limiter\": \"%s\", \"cells\": %d, \"steps\": %d, \"threads\": %d, \"wall_s\": %.6f, "
+                    "\"ns_per_cell_step\": %.3f", Model::name, order, to_string(limiter), mesh.n_cells, steps, threads, wall, 1e9 * wall / cs);
     for (int i = 0; i < PhaseTimes::n; ++i)
       std::fprintf(f, ", \"%s_ns\": %.3f", PhaseTimes::names[i], 1e9 * solver.times.seconds[i] / cs);
     std::fprintf(f, ", \"peak_bytes_per_cell\": %.0f}\n", peak / mesh.n_cells);
@@ -146,11 +147,13 @@ int bench_model(const Mesh& mesh, int steps, int order, const std::string& json)
   return 0;
 }
 
-int command_bench(const std::string& model, double cells_target, int steps, int order, const std::string& json) {
+int command_bench(const std::string& model, double cells_target, int steps, int order, const std::string& limiter_name,
+                  const std::string& json) {
+  const Limiter limiter = limiter_name == "minmod" ? Limiter::minmod : Limiter::barth_jespersen;
   const double size = std::sqrt(1.0 / (cells_target * std::sqrt(3.0) / 4.0));
   const Mesh mesh = build_mesh(mesh_rectangle(0, 1, 0, 1, size));
-  if (model == "mixture") return bench_model<MixtureModel>(mesh, steps, order, json);
-  return bench_model<DryModel>(mesh, steps, order, json);
+  if (model == "mixture") return bench_model<MixtureModel>(mesh, steps, order, limiter, json);
+  return bench_model<DryModel>(mesh, steps, order, limiter, json);
 }
 
 int command_verify(const std::string& name, double size, const std::string& variant, double dry_depth,
@@ -235,6 +238,9 @@ int main(int argc, char** argv) {
   bench->add_option("--cells", bench_cells, "target number of triangles");
   bench->add_option("--steps", bench_steps, "time steps measured");
   bench->add_option("--order", bench_order, "1 or 2");
+  std::string bench_limiter = to_string(SchemeOptions{}.limiter);
+  bench->add_option("--limiter", bench_limiter, "barth_jespersen (default) or minmod")
+      ->check(CLI::IsMember({"minmod", "barth_jespersen"}));
   bench->add_option("--threads", threads, "OpenMP threads");
   bench->add_option("--json", bench_json, "also write the result as JSON");
 
@@ -285,7 +291,7 @@ int main(int argc, char** argv) {
       if (verify_case.empty()) throw InputError("command line", "verify", "give a case (granfv verify --list names them)");
       return command_verify(verify_case, verify_size, verify_variant, verify_dry_depth, verify_speed_limit_depth, verify_csv, verify_cells);
     }
-    if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_json);
+    if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_limiter, bench_json);
     if (*run) {
       const Scene scene = read_scene(scene_path);
       RunOptions opt;
