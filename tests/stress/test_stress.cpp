@@ -305,7 +305,7 @@ TEST(Stress, MixtureExtremesKeepTheSolidFractionInsideItsBounds) {
   };
   const Variation variations[] = {{"tight, near liquefaction", 1e-12, 1.0, 0.45},
                                   {"open", 1e-4, 1.0, 0.6},
-                                  {"strong dilatancy", 1e-8, 50.0, 0.63},
+                                  {"strong dilatancy, dense", 1e-8, 50.0, 0.70},
                                   {"phi near 0", 1e-8, 1.0, 0.02},
                                   {"phi near 1", 1e-8, 1.0, 0.98}};
   for (const auto& v : variations) {
@@ -314,7 +314,7 @@ TEST(Stress, MixtureExtremesKeepTheSolidFractionInsideItsBounds) {
     sc.mixture.dilatancy_k1 = v.k1;
     sc.initial.solid_fraction = v.phi;
     Case<MixtureModel> c(sc);
-    double phi_min = 1, phi_max = 0, p_bed_max = 0;
+    double phi_min = 1, phi_max = 0, p_bed_max = 0, tan_psi_max = 0;
     bool finite = true;
     run_watched<MixtureModel>(*c.solver, end_time(sc, 0.4), {}, [&](const Solver<MixtureModel>& s) {
       for (int k = 0; k < s.n_cells(); ++k) {
@@ -326,12 +326,15 @@ TEST(Stress, MixtureExtremesKeepTheSolidFractionInsideItsBounds) {
         phi_max = std::max(phi_max, P[3]);
         for (double o : out) finite = finite && std::isfinite(o);
         p_bed_max = std::max(p_bed_max, out[1]);
+        tan_psi_max = std::max(tan_psi_max, out[4]);
       }
     });
     EXPECT_GT(phi_min, 0.0) << v.what;
     EXPECT_LT(phi_max, 1.0) << v.what;
     EXPECT_TRUE(finite) << v.what;
     EXPECT_GT(p_bed_max, 0.0) << v.what;
+    // the strong dilatancy does drive delta + psi towards 90 degrees
+    if (v.k1 > 10) EXPECT_GT(sc.mixture.basal_friction_angle + std::atan(tan_psi_max), 80 * deg) << v.what;
   }
 }
 
