@@ -483,16 +483,25 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
 
 template <class Model>
 void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
-  // A thin cell may not outrun its neighbourhood: |u| <= max over the cell and its neighbours,
-  // at the stage's start, of |u| + 2 c, the largest speed a Riemann problem between those states
-  // reaches (the front of a rarefaction into a dry bed, Ritter). Momentum, not mass, is clipped.
-  auto bound = [&](int k) {
-    const double* P = &cell_[static_cast<std::size_t>(k) * NS];
+  // A thin cell may not outrun its neighbourhood: |u| <= max over the cell and its neighbours
+  // (ghost states across boundary edges: an inflow's prescribed state), at the stage's start, of
+  // |u| + 2 c, the largest speed a Riemann problem between those states reaches (the front of a
+  // rarefaction into a dry bed, Ritter). Momentum, not mass, is clipped.
+  auto bound = [&](const double* P, int k) {
     return P[0] > 0.0 ? std::hypot(P[1], P[2]) + 2.0 * model_.celerity(P, slope_[k].cos_zeta) : 0.0;
   };
-  double limit = bound(c);
-  for (int nb : mesh_.cell_neighbors[c])
-    if (nb >= 0) limit = std::max(limit, bound(nb));
+  const double* self = &cell_[static_cast<std::size_t>(c) * NS];
+  double limit = bound(self, c);
+  for (int k = 0; k < 3; ++k) {
+    const int nb = mesh_.cell_neighbors[c][k];
+    if (nb >= 0) {
+      limit = std::max(limit, bound(&cell_[static_cast<std::size_t>(nb) * NS], nb));
+    } else {
+      double G[NP];
+      ghost(self, geometry_[c].edge[k], G);
+      limit = std::max(limit, bound(G, c));
+    }
+  }
   const double M = model_.inertial_mass(Uc);
   const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y];
   const double q = std::hypot(qx, qy);
