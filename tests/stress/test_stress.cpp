@@ -115,6 +115,17 @@ Watch run_watched(Solver<Model>& s, double t_end, const Limits& lim = {},
   return w;
 }
 
+// Runs 10 s and checks that nothing moved: momentum exactly 0 and the depth bit for bit.
+void expect_exactly_at_rest_for_10_seconds(Solver<DryModel>& s) {
+  const std::vector<double> h0(s.cons(0), s.cons(0) + s.n_cells());
+  run_watched(s, 10.0);
+  for (int k = 0; k < s.n_cells(); ++k) {
+    ASSERT_EQ(s.cons(1)[k], 0.0) << k;
+    ASSERT_EQ(s.cons(2)[k], 0.0) << k;
+    ASSERT_EQ(s.cons(0)[k], h0[k]) << k;
+  }
+}
+
 // Prandtl-Meyer function of the shallow-water equations (references.md), radians.
 double prandtl_meyer(double F) { return std::sqrt(3.0) * std::atan(std::sqrt((F * F - 1) / 3)) - std::atan(std::sqrt(F * F - 1)); }
 
@@ -156,34 +167,22 @@ TEST(Stress, LakeAroundAnEmergedBlockStaysExact) {
 TEST(Stress, GranularLayerAgainstABlockStaysExactlyAtRestFor10Seconds) {
   const Scene sc = stress_scene("heap_against_block", {{"size_far", 0.03}, {"size_near", 0.01}});
   Case c(sc);
-  Solver<DryModel>& s = *c.solver;
-  const std::vector<double> h0(s.cons(0), s.cons(0) + s.n_cells());
-  run_watched(s, 10.0);
-  for (int k = 0; k < s.n_cells(); ++k) {
-    ASSERT_EQ(s.cons(1)[k], 0.0) << k;
-    ASSERT_EQ(s.cons(2)[k], 0.0) << k;
-    ASSERT_EQ(s.cons(0)[k], h0[k]) << k;
-  }
+  expect_exactly_at_rest_for_10_seconds(*c.solver);
 }
 
 // 6. A heap with a sloping surface, below its friction angle, for 10 s.
 TEST(Stress, HeapBelowItsFrictionAngleStaysExactlyAtRestFor10Seconds) {
   const Scene sc = stress_scene("heap_cap", {{"size_far", 0.03}});
   Case c(sc);
-  Solver<DryModel>& s = *c.solver;
-  const std::vector<double> h0(s.cons(0), s.cons(0) + s.n_cells());
-  run_watched(s, 10.0);
-  for (int k = 0; k < s.n_cells(); ++k) {
-    ASSERT_EQ(s.cons(1)[k], 0.0) << k;
-    ASSERT_EQ(s.cons(0)[k], h0[k]) << k;
-  }
+  const std::vector<double> h0(c.solver->cons(0), c.solver->cons(0) + c.mesh.n_cells);
+  expect_exactly_at_rest_for_10_seconds(*c.solver);
   // without numerics.rest_preserving the central-upwind diffusion moves the resting heap's mass
   Scene naive_scene = sc;
   naive_scene.numerics.rest_preserving = false;
   Case naive(naive_scene);
   run_watched(*naive.solver, 2.0);
   double moved = 0;
-  for (int k = 0; k < s.n_cells(); ++k) moved = std::max(moved, std::abs(naive.solver->cons(0)[k] - h0[k]));
+  for (int k = 0; k < c.mesh.n_cells; ++k) moved = std::max(moved, std::abs(naive.solver->cons(0)[k] - h0[k]));
   RecordProperty("naive_depth_change", std::to_string(moved));
   EXPECT_GT(moved, 1e-4);
 }
