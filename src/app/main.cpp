@@ -149,7 +149,7 @@ int bench_model(const Mesh& mesh, int steps, int order, Limiter limiter, const s
 
 int command_bench(const std::string& model, double cells_target, int steps, int order, const std::string& limiter_name,
                   const std::string& json) {
-  const Limiter limiter = limiter_name == "minmod" ? Limiter::minmod : Limiter::barth_jespersen;
+  const Limiter limiter = limiter_named(limiter_name);
   const double size = std::sqrt(1.0 / (cells_target * std::sqrt(3.0) / 4.0));
   const Mesh mesh = build_mesh(mesh_rectangle(0, 1, 0, 1, size));
   if (model == "mixture") return bench_model<MixtureModel>(mesh, steps, order, limiter, json);

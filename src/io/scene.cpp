@@ -376,7 +376,7 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   const SchemeOptions defaults;
   const std::string default_limiter = to_string(defaults.limiter), rk2 = to_string(defaults.time_integrator);
   const std::string lim = num.string("limiter", {"minmod", "barth_jespersen", "none"}, &default_limiter);
-  o.limiter = lim == "minmod" ? Limiter::minmod : lim == "barth_jespersen" ? Limiter::barth_jespersen : Limiter::none;
+  o.limiter = limiter_named(lim);
   const std::string ti = num.string("time_integrator", {"euler", "ssp_rk2", "ssp_rk3"}, &rk2);
   o.time_integrator = ti == "euler" ? TimeIntegrator::euler : ti == "ssp_rk2" ? TimeIntegrator::ssp_rk2 : TimeIntegrator::ssp_rk3;
   const double gp = num.number_or("edge_gauss_points", 1, 1, 2);

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 
 #include "common/error.hpp"
 
@@ -172,7 +171,8 @@ RawMesh load_mesh(const std::string& path, const GeoParameters& parameters) {
 
 namespace granfv {
 
-RawMesh mesh_rectangle(double x0, double x1, double y0, double y1, double size, const std::array<std::string, 4>& names) {
+RawMesh mesh_rectangle(double x0, double x1, double y0, double y1, double size, const std::array<std::string, 4>& names,
+                       const std::function<double(double, double)>& bed) {
   GmshSession session({});
   gmsh::model::add("rectangle");
   namespace geo = gmsh::model::geo;
@@ -192,7 +192,10 @@ RawMesh mesh_rectangle(double x0, double x1, double y0, double y1, double size, 
   gmsh::model::setPhysicalName(2, st, "domain");
   gmsh::option::setNumber("Mesh.Algorithm", 6);
   gmsh::model::mesh::generate(2);
-  return extract("rectangle");
+  RawMesh raw = extract("rectangle");
+  if (bed)
+    for (auto& n : raw.nodes) n[2] = bed(n[0], n[1]);
+  return raw;
 }
 
 }  // namespace granfv

@@ -1,6 +1,7 @@
 // Reading and generating meshes through the gmsh C++ API (.msh 4.1 and 2.2, .geo).
 #pragma once
 #include <array>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,8 +31,9 @@ namespace granfv {
 
 // An unstructured (frontal-Delaunay) triangulation of the rectangle [x0, x1] x [y0, y1] with
 // target size h, made with the gmsh API: for tests and benchmarks. Boundary names, in the order
-// bottom (y = y0), right (x = x1), top (y = y1), left (x = x0).
+// bottom (y = y0), right (x = x1), top (y = y1), left (x = x0). With bed, node z = bed(x, y).
 RawMesh mesh_rectangle(double x0, double x1, double y0, double y1, double size,
-                       const std::array<std::string, 4>& names = {"wall", "wall", "wall", "wall"});
+                       const std::array<std::string, 4>& names = {"wall", "wall", "wall", "wall"},
+                       const std::function<double(double, double)>& bed = nullptr);
 
 }  // namespace granfv

@@ -11,6 +11,12 @@ const char* to_string(Limiter l) {
   return "?";
 }
 
+Limiter limiter_named(const std::string& name) {
+  for (Limiter l : {Limiter::minmod, Limiter::barth_jespersen})
+    if (name == to_string(l)) return l;
+  return Limiter::none;
+}
+
 const char* to_string(TimeIntegrator t) {
   switch (t) {
     case TimeIntegrator::euler: return "euler";

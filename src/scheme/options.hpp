@@ -24,6 +24,8 @@ struct SchemeOptions {
 };
 
 const char* to_string(Limiter l);
+// The limiter of a name to_string gives; the caller has checked the name (anything else: none).
+Limiter limiter_named(const std::string& name);
 const char* to_string(TimeIntegrator t);
 
 }  // namespace granfv

@@ -17,20 +17,10 @@ namespace {
 
 constexpr double deg = M_PI / 180;
 
-// A gmsh unstructured triangulation of a rectangle (frontal-Delaunay), the bed from a function.
-// Boundary names bottom, right, top, left.
-Mesh rectangle_mesh(double x0, double x1, double y0, double y1, double size, const std::function<double(double, double)>& bed,
-                    const std::array<std::string, 4>& names) {
-  RawMesh raw = mesh_rectangle(x0, x1, y0, y1, size, names);
-  if (bed)
-    for (auto& n : raw.nodes) n[2] = bed(n[0], n[1]);
-  return build_mesh(raw);
-}
-
 // A strip for 1-D solutions: four triangle sizes wide, walls along its sides.
 Mesh strip(double x0, double x1, double size, const std::function<double(double, double)>& bed, const std::string& left,
            const std::string& right) {
-  return rectangle_mesh(x0, x1, 0.0, 4 * size, size, bed, {"wall", right, "wall", left});
+  return build_mesh(mesh_rectangle(x0, x1, 0.0, 4 * size, size, {"wall", right, "wall", left}, bed));
 }
 
 using ExactFn = std::function<exact::State(double x, double y, double t)>;
@@ -54,11 +44,12 @@ struct Setup {
   bool steady = false;
   double steady_tolerance = 1e-6;
   double start_level = 0, start_discharge = 0;  // steady cases start from this level and discharge
-  bool has_front = false;
   FrontRule front;
 };
 
-// Cell averages of the exact depth and momenta by the edge-midpoint rule (exact for quadratics).
+// Cell averages of the exact depth and momenta by the edge-midpoint rule: exact for quadratics,
+// so the averaging error stays below the scheme's in the order study (cell_average's 16-point
+// midpoint rule is only second order).
 void exact_averages(const Mesh& m, const ExactFn& f, double t, std::vector<double>& h, std::vector<double>& hu,
                     std::vector<double>& hv) {
   h.assign(m.n_cells, 0);
@@ -85,6 +76,14 @@ double front_position(const Mesh& m, const double* h, const FrontRule& r) {
   return x;
 }
 
+// A plane chute of inclination zeta from x_start over length, basal friction angle delta.
+void incline(Setup& s, double x_start, double length, double zeta, double delta) {
+  s.chute = ChuteProfile({ChuteSegment{length, zeta, zeta}}, x_start);
+  DryModel::Parameters p;
+  p.basal_friction_angle = delta;
+  s.model = DryModel(p);
+}
+
 Setup make_setup(const std::string& name, double size) {
   Setup s;
   auto wall = BoundaryCondition{BoundaryKind::wall, {}};
@@ -94,7 +93,6 @@ Setup make_setup(const std::string& name, double size) {
     s.mesh = strip(0, 10, size, nullptr, "wall", "wall");
     s.exact = [](double x, double, double t) { return exact::ritter(1.0, 5.0, x, t); };
     s.end_time = 0.5;
-    s.has_front = true;
     s.front.threshold = 1e-2;  // 1 % of the initial depth, as for every dry front here
   } else if (name == "stoker") {
     // Stoker's wet-bed dam break (SWASHES): 5 mm on 1 mm, dam at 5 m of 10, to t = 6 s
@@ -102,13 +100,12 @@ Setup make_setup(const std::string& name, double size) {
     s.mesh = strip(0, 10, size, nullptr, "wall", "wall");
     s.exact = [st](double x, double, double t) { return st.at(x, t); };
     s.end_time = 6.0;
-    s.has_front = true;
     s.front.threshold = 0.5 * (st.h_mid + st.h_right);
   } else if (name == "thacker") {
     // Thacker's planar surface rotating in a paraboloid, one period
     const exact::Thacker th;
-    s.mesh = rectangle_mesh(0, th.L, 0, th.L, size, [th](double x, double y) { return th.bed(x, y); },
-                            {"wall", "wall", "wall", "wall"});
+    s.mesh = build_mesh(mesh_rectangle(0, th.L, 0, th.L, size, {"wall", "wall", "wall", "wall"},
+                                       [th](double x, double y) { return th.bed(x, y); }));
     s.exact = [th](double x, double y, double t) { return th.at(x, y, t); };
     s.end_time = th.period();
   } else if (name == "bump_subcritical" || name == "bump_transcritical" || name == "bump_jump") {
@@ -132,7 +129,7 @@ Setup make_setup(const std::string& name, double size) {
     s.start_discharge = bf.q;
     s.end_time = 300.0;  // the longest it may take to settle
     if (kind == exact::BumpFlow::jump) {
-      s.has_front = true;  // the jump: the first cell past the crest deeper than the mean conjugate depth
+      // the jump: the first cell past the crest deeper than the mean conjugate depth
       s.front = FrontRule{0.5 * (bf.depth(bf.jump_x - 1e-9) + bf.depth(bf.jump_x + 1e-9)), 10.5, 25.0, false};
     }
   } else if (name == "granular_dam_break") {
@@ -141,30 +138,22 @@ Setup make_setup(const std::string& name, double size) {
     const exact::GranularDamBreak gd(1.0, 22 * deg, 21 * deg);
     s.mesh = strip(-20, 40, size, nullptr, "upper", "wall");
     s.boundaries["upper"] = BoundaryCondition{BoundaryKind::outflow, {}};
-    s.chute = ChuteProfile({ChuteSegment{60.0, gd.theta, gd.theta}}, -20.0);
-    DryModel::Parameters p;
-    p.basal_friction_angle = gd.delta;
-    s.model = DryModel(p);
+    incline(s, -20.0, 60.0, gd.theta, gd.delta);
     s.exact = [gd](double x, double, double t) { return gd.at(x, t); };
     s.end_time = 5.0;
-    s.has_front = true;
     s.front.threshold = 1e-2;
   } else if (name == "sliding_cap") {
     // Savage & Hutter's parabolic cap: H0 = 0.1 m, L0 = 2 m on 40 degrees, delta = 24, to t = 2 s
     const exact::SlidingCap cap(40 * deg, 24 * deg, 0.1, 2.0, 0.0);
     s.mesh = strip(-3, 10.5, size, nullptr, "wall", "wall");
-    s.chute = ChuteProfile({ChuteSegment{13.5, cap.zeta, cap.zeta}}, -3.0);
-    DryModel::Parameters p;
-    p.basal_friction_angle = cap.delta;
-    s.model = DryModel(p);
+    incline(s, -3.0, 13.5, cap.zeta, cap.delta);
     s.exact = [cap](double x, double, double t) { return cap.at(x, t); };
     s.end_time = 2.0;
-    s.has_front = true;
     s.front.threshold = 1e-3;
   } else if (name == "vortex") {
     // a smooth vortex carried at 1 m/s across [-2, 3] x [-2, 2] for 1 s
     const exact::TravellingVortex vx;
-    s.mesh = rectangle_mesh(-2, 3, -2, 2, size, nullptr, {"wall", "outflow", "wall", "inflow"});
+    s.mesh = build_mesh(mesh_rectangle(-2, 3, -2, 2, size, {"wall", "outflow", "wall", "inflow"}));
     BoundaryCondition in{BoundaryKind::inflow, {vx.h_inf, vx.u0, 0.0}};
     s.boundaries["inflow"] = in;
     s.boundaries["outflow"] = BoundaryCondition{BoundaryKind::outflow, {}};
@@ -180,18 +169,18 @@ Setup make_setup(const std::string& name, double size) {
 
 const std::vector<CaseInfo>& cases() {
   static const std::vector<CaseInfo> list = {
-      {"ritter", "Ritter dry-bed dam break, 1 m, t = 0.5 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, false, "dry front (h > 1 cm)"},
-      {"stoker", "Stoker wet-bed dam break, 5 mm on 1 mm, t = 6 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, false, "shock"},
-      {"thacker", "Thacker planar surface in a paraboloid, one period", 0.05, {0.2, 0.1, 0.05, 0.025}, false, ""},
-      {"bump_subcritical", "steady subcritical flow over a bump, q = 4.42", 0.1, {0.8, 0.4, 0.2, 0.1}, true, ""},
-      {"bump_transcritical", "steady transcritical flow over a bump, q = 1.53", 0.1, {0.8, 0.4, 0.2, 0.1}, false, ""},
-      {"bump_jump", "steady transcritical flow over a bump with a hydraulic jump, q = 0.18", 0.1, {0.8, 0.4, 0.2, 0.1}, false,
+      {"ritter", "Ritter dry-bed dam break, 1 m, t = 0.5 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, "dry front (h > 1 cm)"},
+      {"stoker", "Stoker wet-bed dam break, 5 mm on 1 mm, t = 6 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, "shock"},
+      {"thacker", "Thacker planar surface in a paraboloid, one period", 0.05, {0.2, 0.1, 0.05, 0.025}, ""},
+      {"bump_subcritical", "steady subcritical flow over a bump, q = 4.42", 0.1, {0.8, 0.4, 0.2, 0.1}, ""},
+      {"bump_transcritical", "steady transcritical flow over a bump, q = 1.53", 0.1, {0.8, 0.4, 0.2, 0.1}, ""},
+      {"bump_jump", "steady transcritical flow over a bump with a hydraulic jump, q = 0.18", 0.1, {0.8, 0.4, 0.2, 0.1},
        "hydraulic jump"},
-      {"granular_dam_break", "granular dam break on 22 degrees, delta = 21, t = 5 s", 0.1, {0.4, 0.2, 0.1, 0.05}, false,
+      {"granular_dam_break", "granular dam break on 22 degrees, delta = 21, t = 5 s", 0.1, {0.4, 0.2, 0.1, 0.05},
        "dry front (h > 1 cm)"},
-      {"sliding_cap", "Savage-Hutter parabolic cap on 40 degrees, delta = 24, t = 2 s", 0.1, {0.2, 0.1, 0.05, 0.025}, false,
+      {"sliding_cap", "Savage-Hutter parabolic cap on 40 degrees, delta = 24, t = 2 s", 0.1, {0.2, 0.1, 0.05, 0.025},
        "dry front (h > 1 mm)"},
-      {"vortex", "smooth vortex carried by a uniform flow, t = 1 s", 0.1, {0.2, 0.1, 0.05, 0.025}, true, ""},
+      {"vortex", "smooth vortex carried by a uniform flow, t = 1 s", 0.1, {0.2, 0.1, 0.05, 0.025}, ""},
   };
   return list;
 }
@@ -319,7 +308,7 @@ CaseResult run_case(const std::string& name, double size, const SchemeOptions& o
     std::fclose(f);
   }
   r.linf = emax / hmax;
-  if (s.has_front) {
+  if (!find_case(name).front.empty()) {  // the case measures a front
     double edge = 0;
     for (int e = 0; e < m.n_edges; ++e) edge += m.edge_length[e];
     edge /= m.n_edges;

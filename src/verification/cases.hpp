@@ -15,7 +15,6 @@ struct CaseInfo {
   std::string description;
   double default_size;          // triangle size [m] the tests and docs quote
   std::vector<double> sizes;    // the resolutions of the chart, coarse to fine (>= 4)
-  bool smooth;                  // the solution is smooth: second order expected
   std::string front;            // what front_error measures ("" if none)
 };
 

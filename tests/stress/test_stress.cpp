@@ -68,7 +68,6 @@ struct Limits {
 
 struct Watch {
   double min_depth = INFINITY, max_speed = 0, min_dt_ratio = INFINITY, mass_error = 0;
-  long steps = 0;
 };
 
 // Runs to t_end, checking every step; each_step (optional) sees the solver after each step.
@@ -105,7 +104,6 @@ Watch run_watched(Solver<Model>& s, double t_end, const Limits& lim = {},
       w.max_speed = std::max(w.max_speed, std::hypot(P[1], P[2]));
     }
     if (each_step) each_step(s);
-    ++w.steps;
   }
   w.mass_error = std::abs(mass() + (s.boundary_outflow - outflow0) - mass0) / mass0;
   EXPECT_GE(w.min_depth, 0.0);

@@ -14,10 +14,7 @@ namespace granfv::test {
 inline Mesh rectangle(double x0, double x1, double y0, double y1, double size,
                       std::function<double(double, double)> bed = nullptr,
                       std::array<std::string, 4> names = {"wall", "wall", "wall", "wall"}) {
-  RawMesh raw = mesh_rectangle(x0, x1, y0, y1, size, names);
-  if (bed)
-    for (auto& n : raw.nodes) n[2] = bed(n[0], n[1]);
-  return build_mesh(raw);
+  return build_mesh(mesh_rectangle(x0, x1, y0, y1, size, names, bed));
 }
 
 // One condition per mesh boundary name: "outflow" is transmissive, every other name a wall.
