@@ -248,7 +248,7 @@ class Run {
     sum_.diagnostics = base_ + "_diagnostics.csv";
     std::size_t next = 0;
     if (resumed) {
-      std::copy(restart.state.begin(), restart.state.end(), solver_.cons(0));
+      std::copy(restart.state.begin(), restart.state.end(), solver_.mutable_cons(0));
       solver_.time = restart.time;
       solver_.steps = restart.steps;
       solver_.cell_steps = restart.cell_steps;

@@ -5,68 +5,61 @@
 //  barth_jespersen: the least-squares gradient clipped the same way (Barth & Jespersen 1989):
 //          less diffusive;
 //  none: the least-squares gradient unclipped (for convergence studies of smooth solutions).
+// The geometric parts are precomputed once per cell from the neighbour offsets dx[k], dy[k]
+// (neighbour centroid minus cell centroid, ghosts mirrored across boundary edges).
 #pragma once
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "scheme/options.hpp"
 
 namespace granfv {
 
-// The geometric part of the gradients, precomputed once per cell from the neighbour offsets
-// dx[k], dy[k] (neighbour centroid minus cell centroid, ghosts mirrored across boundary edges).
-struct GradientStencil {
-  double dx[3], dy[3];
-  double inv_det[3];  // minmod: 1 / det of the plane through the cell and neighbours k, k+1 (0: skip)
-  double lsq[3];      // least squares: the inverse normal matrix (xx, xy, yy)
+// Least squares: grad f = sum_k (wx[k], wy[k]) df[k], the weights being the inverse normal
+// matrix applied to the offsets.
+struct LeastSquaresStencil {
+  double wx[3], wy[3];
 };
 
-inline GradientStencil make_stencil(const double* dx, const double* dy) {
-  GradientStencil st{};
+// Minmod: the plane through the cell and neighbours k, k+1 has the gradient
+// ((df[k] dy[k+1] - df[k+1] dy[k]), (dx[k] df[k+1] - dx[k+1] df[k])) * inv_det[k] (0: degenerate, skipped).
+struct PlaneStencil {
+  double dx[3], dy[3], inv_det[3];
+};
+
+inline LeastSquaresStencil make_least_squares(const double* dx, const double* dy) {
   double sxx = 0, sxy = 0, syy = 0;
+  for (int k = 0; k < 3; ++k) sxx += dx[k] * dx[k], sxy += dx[k] * dy[k], syy += dy[k] * dy[k];
+  const double det = sxx * syy - sxy * sxy;
+  LeastSquaresStencil st{};
+  if (det > 0) {
+    const double ixx = syy / det, ixy = -sxy / det, iyy = sxx / det;
+    for (int k = 0; k < 3; ++k) st.wx[k] = ixx * dx[k] + ixy * dy[k], st.wy[k] = ixy * dx[k] + iyy * dy[k];
+  }
+  return st;
+}
+
+inline PlaneStencil make_planes(const double* dx, const double* dy) {
+  PlaneStencil st{};
   for (int k = 0; k < 3; ++k) {
     st.dx[k] = dx[k], st.dy[k] = dy[k];
     const int a = k, b = (k + 1) % 3;
     const double det = dx[a] * dy[b] - dx[b] * dy[a];
     const bool degenerate = std::abs(det) <= 1e-12 * (dx[a] * dx[a] + dy[a] * dy[a] + dx[b] * dx[b] + dy[b] * dy[b]);
     st.inv_det[k] = degenerate ? 0.0 : 1.0 / det;
-    sxx += dx[k] * dx[k], sxy += dx[k] * dy[k], syy += dy[k] * dy[k];
   }
-  const double det = sxx * syy - sxy * sxy;
-  if (det > 0) st.lsq[0] = syy / det, st.lsq[1] = -sxy / det, st.lsq[2] = sxx / det;
   return st;
 }
 
-// df[k]: neighbour value minus cell value; px[m], py[m]: offsets of the NP evaluation points
-// (edge quadrature points) from the centroid.
-template <int NP>
-inline void limited_gradient(Limiter limiter, const GradientStencil& st, const double* df, const double* px,
-                             const double* py, double& gx, double& gy) {
-  gx = gy = 0.0;
-  if (limiter == Limiter::minmod) {
-    double best = INFINITY;
-    for (int k = 0; k < 3; ++k) {
-      const int a = k, b = k == 2 ? 0 : k + 1;
-      if (st.inv_det[k] == 0.0) continue;
-      const double cx = (df[a] * st.dy[b] - df[b] * st.dy[a]) * st.inv_det[k];
-      const double cy = (st.dx[a] * df[b] - st.dx[b] * df[a]) * st.inv_det[k];
-      const double norm = cx * cx + cy * cy;
-      if (norm < best) best = norm, gx = cx, gy = cy;
-    }
-  } else {
-    double sxf = 0, syf = 0;
-    for (int k = 0; k < 3; ++k) sxf += st.dx[k] * df[k], syf += st.dy[k] * df[k];
-    gx = st.lsq[0] * sxf + st.lsq[1] * syf;
-    gy = st.lsq[1] * sxf + st.lsq[2] * syf;
-    if (limiter == Limiter::none) return;
-  }
+// Clips (gx, gy) so the values at the NPTS evaluation points (offsets px, py from the centroid)
+// stay within [min, max] of the cell and its neighbours (df: neighbour minus cell values).
+template <int NPTS>
+inline void clip_gradient(const double* df, const double* px, const double* py, double& gx, double& gy) {
   if (gx == 0.0 && gy == 0.0) return;
-  // clip: values at the evaluation points within [min, max] of the cell and its neighbours
   const double fmax = std::max(std::max(0.0, df[0]), std::max(df[1], df[2]));
   const double fmin = std::min(std::min(0.0, df[0]), std::min(df[1], df[2]));
   double dmax = 0.0, dmin = 0.0;
-  for (int m = 0; m < NP; ++m) {
+  for (int m = 0; m < NPTS; ++m) {
     const double d = gx * px[m] + gy * py[m];
     dmax = std::max(dmax, d);
     dmin = std::min(dmin, d);
@@ -76,6 +69,30 @@ inline void limited_gradient(Limiter limiter, const GradientStencil& st, const d
   if (dmin < fmin) phi = std::min(phi, fmin / dmin);
   gx *= phi;
   gy *= phi;
+}
+
+template <int NPTS>
+inline void minmod_gradient(const PlaneStencil& st, const double* df, const double* px, const double* py, double& gx,
+                            double& gy) {
+  gx = gy = 0.0;
+  double best = INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    const int a = k, b = k == 2 ? 0 : k + 1;
+    if (st.inv_det[k] == 0.0) continue;
+    const double cx = (df[a] * st.dy[b] - df[b] * st.dy[a]) * st.inv_det[k];
+    const double cy = (st.dx[a] * df[b] - st.dx[b] * df[a]) * st.inv_det[k];
+    const double norm = cx * cx + cy * cy;
+    if (norm < best) best = norm, gx = cx, gy = cy;
+  }
+  clip_gradient<NPTS>(df, px, py, gx, gy);
+}
+
+template <int NPTS, bool CLIP>
+inline void least_squares_gradient(const LeastSquaresStencil& st, const double* df, const double* px, const double* py,
+                                   double& gx, double& gy) {
+  gx = st.wx[0] * df[0] + st.wx[1] * df[1] + st.wx[2] * df[2];
+  gy = st.wy[0] * df[0] + st.wy[1] * df[1] + st.wy[2] * df[2];
+  if constexpr (CLIP) clip_gradient<NPTS>(df, px, py, gx, gy);
 }
 
 }  // namespace granfv

@@ -74,13 +74,27 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
       gp_cos_[e * ngp_ + g] = std::cos(chute_.zeta(x));
     }
   }
+  edge_cfl_radius_.resize(mesh_.n_edges);
+  for (int e = 0; e < mesh_.n_edges; ++e) {
+    const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
+    const double radius = r >= 0 ? std::min(mesh_.inradius[l], mesh_.inradius[r]) : mesh_.inradius[l];
+    edge_cfl_radius_[e] = options_.cfl * radius;
+  }
   U_.assign(static_cast<std::size_t>(NC) * n, 0.0);
   U0_ = U_;
   cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);
+  next_ = cell_;
   geometry_.resize(n);
+  if (options_.limiter == Limiter::minmod)
+    planes_.resize(n);
+  else
+    least_squares_.resize(n);
   for (int c = 0; c < n; ++c) {
     CellGeometry& g = geometry_[c];
     const double cx = mesh_.centroid_x[c], cy = mesh_.centroid_y[c];
+    g.inv_area = 1.0 / mesh_.area[c];
+    g.cos_zeta = slope_[c].cos_zeta;
+    g.partial_below = options_.wet_dry_reconstruction ? sorted_bed_[c][2] - mesh_.cell_bed[c] : -INFINITY;
     for (int i = 0; i < 3; ++i) {
       const int node = mesh_.cell_nodes[c][i];
       g.vx[i] = mesh_.node_x[node] - cx;
@@ -93,24 +107,28 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
       g.edge[i] = e;
       g.side[i] = mesh_.edge_cells[e][0] == c ? 0 : 1;
       const double sign = g.side[i] == 0 ? 1.0 : -1.0;
-      g.onx[i] = sign * mesh_.edge_nx[e];
-      g.ony[i] = sign * mesh_.edge_ny[e];
+      const double onx = sign * mesh_.edge_nx[e], ony = sign * mesh_.edge_ny[e];
       g.len[i] = mesh_.edge_length[e];
+      g.lnx[i] = g.len[i] * onx * g.inv_area;
+      g.lny[i] = g.len[i] * ony * g.inv_area;
       g.slot[i] = static_cast<int>((static_cast<std::size_t>(e) * 2 + g.side[i]) * ngp_ * NP);
       const int nb = mesh_.cell_neighbors[c][i];
+      g.nb[i] = nb;
       if (nb >= 0) {
         dx[i] = mesh_.centroid_x[nb] - cx;
         dy[i] = mesh_.centroid_y[nb] - cy;
       } else {  // the centroid mirrored across the boundary edge
         const int j = (i + 1) % 3;
-        const double d = 0.5 * ((g.vx[i] + g.vx[j]) * g.onx[i] + (g.vy[i] + g.vy[j]) * g.ony[i]);
-        dx[i] = 2 * d * g.onx[i];
-        dy[i] = 2 * d * g.ony[i];
+        const double d = 0.5 * ((g.vx[i] + g.vx[j]) * onx + (g.vy[i] + g.vy[j]) * ony);
+        dx[i] = 2 * d * onx;
+        dy[i] = 2 * d * ony;
       }
     }
-    g.stencil = make_stencil(dx, dy);
+    if (options_.limiter == Limiter::minmod)
+      planes_[c] = make_planes(dx, dy);
+    else
+      least_squares_[c] = make_least_squares(dx, dy);
   }
-  partial_.assign(n, 0);
   pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * ngp_ * NP, 0.0);
   bed_source_.assign(2 * static_cast<std::size_t>(n), 0.0);
   flux_.assign(static_cast<std::size_t>(mesh_.n_edges) * NC, 0.0);
@@ -118,6 +136,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   for (int e = 0; e < mesh_.n_edges; ++e)
     if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
   cell_mark_.assign(n, 0);
+  wet_.assign(n, 0);
   edge_mark_.assign(mesh_.n_edges, 0);
 }
 
@@ -137,19 +156,25 @@ void Solver<Model>::build_active_set(const double* U) {
     }
     return;
   }
-  for (int c : active_cells_) cell_mark_[c] = 0;
-  for (int e : active_edges_) edge_mark_[e] = 0;
+  // gathers, not scatters: every mark is written by one thread
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n; ++c) wet_[c] = U[c] > 0.0;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n; ++c) {
+    const auto& nb = mesh_.cell_neighbors[c];
+    cell_mark_[c] = wet_[c] | (nb[0] >= 0 && wet_[nb[0]]) | (nb[1] >= 0 && wet_[nb[1]]) | (nb[2] >= 0 && wet_[nb[2]]);
+  }
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < ne; ++e) {
+    const int r = mesh_.edge_cells[e][1];
+    edge_mark_[e] = wet_[mesh_.edge_cells[e][0]] | (r >= 0 && wet_[r]);
+  }
+  // a cell leaving the set is dry and stays so until it comes back: its entry in the buffer the
+  // coming updates would not write is made the dry one it has in cell_
+  for (int c : active_cells_)
+    if (!cell_mark_[c]) std::copy_n(&cell_[static_cast<std::size_t>(c) * NS], NS, &next_[static_cast<std::size_t>(c) * NS]);
   active_cells_.clear();
   active_edges_.clear();
-  for (int c = 0; c < n; ++c) {
-    if (!(U[c] > 0.0)) continue;
-    cell_mark_[c] = 1;
-    for (int i = 0; i < 3; ++i) {
-      const int nb = mesh_.cell_neighbors[c][i];
-      if (nb >= 0) cell_mark_[nb] = 1;
-      edge_mark_[mesh_.cell_edges[c][i]] = 1;
-    }
-  }
   for (int c = 0; c < n; ++c)
     if (cell_mark_[c]) active_cells_.push_back(c);
   for (int e = 0; e < ne; ++e)
@@ -172,7 +197,7 @@ template <class Model>
 void Solver<Model>::set_primitive(int c, const double* P) {
   double U[NC];
   model_.conserved(P, U);
-  for (int v = 0; v < NC; ++v) cons(v)[c] = U[v];
+  for (int v = 0; v < NC; ++v) mutable_cons(v)[c] = U[v];
 }
 
 template <class Model>
@@ -212,31 +237,46 @@ void Solver<Model>::primitive(int c, double* P) const {
 }
 
 template <class Model>
-void Solver<Model>::compute_primitives(const double* U) {
-  const int n = mesh_.n_cells;
-  const int na = static_cast<int>(active_cells_.size());
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < na; ++k) {
-    const int c = active_cells_[k];
-    double local[NC], P[NP];
-    load<NC>(U, c, n, local);
-    const auto vel = velocity(U, c);
-    model_.primitive(local, vel.u, vel.v, P);
-    if (!(P[0] > 0.0)) {
-      for (int v = 0; v < NP; ++v) P[v] = 0.0;
-    }
-    double* out = &cell_[static_cast<std::size_t>(c) * NS];
-    for (int v = 0; v < NP; ++v) out[v] = P[v];
-    const auto& b = sorted_bed_[c];
-    const double h = P[0];
-    if (options_.wet_dry_reconstruction && h < b[2] - mesh_.cell_bed[c]) {
-      out[NP] = h > 0.0 ? flat_level(h, b[0], b[1], b[2]) : mesh_.cell_bed[c];
-      partial_[c] = 1;
+[[gnu::noinline]] void Solver<Model>::cell_primitives(int c, const double* Uc, double* out) const {
+  // desingularised velocity, as velocity()
+  const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
+  double u = 0.0, v = 0.0;
+  if (h > 0.0 && M > 0.0) {
+    const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y];
+    if (h * h * h * h >= eps4_) {
+      u = qx / M, v = qy / M;
     } else {
-      out[NP] = mesh_.cell_bed[c] + h;
-      partial_[c] = 0;
+      const double f = velocity_factor(h, M);
+      u = qx * f, v = qy * f;
     }
   }
+  double P[NP];
+  model_.primitive(Uc, u, v, P);
+  if (!(P[0] > 0.0)) {
+    for (int k = 0; k < NP; ++k) P[k] = 0.0;
+  }
+  for (int k = 0; k < NP; ++k) out[k] = P[k];
+  const double depth = P[0];
+  if (depth < geometry_[c].partial_below) {
+    const auto& b = sorted_bed_[c];
+    out[NP] = depth > 0.0 ? flat_level(depth, b[0], b[1], b[2]) : mesh_.cell_bed[c];
+  } else {
+    out[NP] = mesh_.cell_bed[c] + depth;
+  }
+}
+
+template <class Model>
+void Solver<Model>::compute_primitives(const double* U) {
+  const int n = mesh_.n_cells;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n; ++c) {
+    double local[NC];
+    load<NC>(U, c, n, local);
+    double* out = &cell_[static_cast<std::size_t>(c) * NS];
+    cell_primitives(c, local, out);
+    std::copy_n(out, NS, &next_[static_cast<std::size_t>(c) * NS]);
+  }
+  primitives_current_ = true;
 }
 
 template <class Model>
@@ -278,10 +318,34 @@ void Solver<Model>::ghost(const double* P, int e, double* G) const {
 
 template <class Model>
 void Solver<Model>::reconstruct() {
-  const int ngp = ngp_;
-  const bool second = options_.order >= 2;
-  const Limiter limiter = options_.limiter;
+  // one kernel per combination of the options it branches on, chosen once per call
+  if (options_.order < 2) {
+    if (ngp_ == 1) reconstruct_cells<1, false, Limiter::none>();
+    else reconstruct_cells<2, false, Limiter::none>();
+    return;
+  }
+  switch (options_.limiter) {
+    case Limiter::minmod:
+      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::minmod>();
+      else reconstruct_cells<2, true, Limiter::minmod>();
+      break;
+    case Limiter::barth_jespersen:
+      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::barth_jespersen>();
+      else reconstruct_cells<2, true, Limiter::barth_jespersen>();
+      break;
+    case Limiter::none:
+      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::none>();
+      else reconstruct_cells<2, true, Limiter::none>();
+      break;
+  }
+}
+
+template <class Model>
+template <int NGP, bool SECOND, Limiter LIMITER>
+void Solver<Model>::reconstruct_cells() {
+  constexpr int NPTS = 3 * NGP;
   const int na = static_cast<int>(active_cells_.size());
+  const double gt[2] = {gauss_t_[0], gauss_t_[1]}, gauss_weight[2] = {gauss_w_[0], gauss_w_[1]};
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
@@ -291,48 +355,51 @@ void Solver<Model>::reconstruct() {
     for (int v = 0; v < NP; ++v) P[v] = self[v];
     const double h = P[0], wstar = self[NP];
     // edge points, in the cell's local orientation: edge i from vertex i to i+1, parameter s
-    double s_of[3][2];
-    double px[6], py[6];
+    double s_of[3][NGP];
+    double px[NPTS], py[NPTS];
     for (int i = 0; i < 3; ++i) {
       const int j = i == 2 ? 0 : i + 1;
-      for (int g = 0; g < ngp; ++g) {
-        const double s = geo.side[i] == 0 ? gauss_t_[g] : 1.0 - gauss_t_[g];
+      for (int g = 0; g < NGP; ++g) {
+        const double s = NGP == 1 ? 0.5 : geo.side[i] == 0 ? gt[g] : 1.0 - gt[g];
         s_of[i][g] = s;
-        px[i * ngp + g] = (1 - s) * geo.vx[i] + s * geo.vx[j];
-        py[i * ngp + g] = (1 - s) * geo.vy[i] + s * geo.vy[j];
+        px[i * NGP + g] = (1 - s) * geo.vx[i] + s * geo.vx[j];
+        py[i * NGP + g] = (1 - s) * geo.vy[i] + s * geo.vy[j];
       }
     }
     // vertex values of h and the gradients of the other primitives
     double hv[3] = {h, h, h};
     double grad[NP][2] = {};
-    double gw[2] = {0.0, 0.0};  // reconstructed surface gradient, for the bed source
+    double gwx = 0.0, gwy = 0.0;  // reconstructed surface gradient, for the bed source
     const bool wet = h > 0.0;
-    const bool partial = partial_[c] != 0;
+    const bool partial = h < geo.partial_below;
     // the surface w is reconstructed (order 1: constant, w = w*), so the depth at the edge points
     // follows the bed: the well-balanced first order of Kurganov & Petrova (2007) too
     if (wet && !partial) {
-      double dw[3];
-      double dq[NP][3];
       double g0x = 0.0, g0y = 0.0;
-      if (second) {
-        for (int k = 0; k < 3; ++k) {
-          const int nb = mesh_.cell_neighbors[c][k];
+      double d[NP][3];  // neighbour minus cell: surface w (row 0) and the other primitives
+      if constexpr (SECOND) {
+        for (int m = 0; m < 3; ++m) {
+          const int nb = geo.nb[m];
           if (nb >= 0) {
             const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
-            dw[k] = other[NP] - wstar;
+            d[0][m] = other[NP] - wstar;
             const bool nb_wet = other[0] > 0.0;
-            for (int v = 1; v < NP; ++v) dq[v][k] = nb_wet ? other[v] - P[v] : 0.0;
+            for (int v = 1; v < NP; ++v) d[v][m] = nb_wet ? other[v] - P[v] : 0.0;
           } else {  // ghost state by the boundary kind
             double G[NP];
-            ghost(P, geo.edge[k], G);
-            dw[k] = G[0] - h;
-            for (int v = 1; v < NP; ++v) dq[v][k] = G[v] - P[v];
+            ghost(P, geo.edge[m], G);
+            d[0][m] = G[0] - h;
+            for (int v = 1; v < NP; ++v) d[v][m] = G[v] - P[v];
           }
         }
-        if (ngp == 1)
-          limited_gradient<3>(limiter, geo.stencil, dw, px, py, g0x, g0y);
-        else
-          limited_gradient<6>(limiter, geo.stencil, dw, px, py, g0x, g0y);
+        for (int v = 0; v < NP; ++v) {
+          double& gx = v == 0 ? g0x : grad[v][0];
+          double& gy = v == 0 ? g0y : grad[v][1];
+          if constexpr (LIMITER == Limiter::minmod)
+            minmod_gradient<NPTS>(planes_[c], d[v], px, py, gx, gy);
+          else
+            least_squares_gradient<NPTS, LIMITER == Limiter::barth_jespersen>(least_squares_[c], d[v], px, py, gx, gy);
+        }
       }
       // depths at the vertices; where the surface would fall below the bed, move the plane so the
       // vertex depths stay >= 0 with the same mean (positivity, Bryson et al. 2011 sect. 2.2)
@@ -347,24 +414,17 @@ void Solver<Model>::reconstruct() {
         const double scale = 3.0 * h / positive_sum;
         for (int i = 0; i < 3; ++i) hv[i] = hv[i] < 0.0 ? 0.0 : hv[i] * scale;
         // the surface gradient of the corrected plane: grad b + grad h, from barycentric gradients
-        const double inv2a = 0.5 / mesh_.area[c];
+        const double inv2a = 0.5 * geo.inv_area;
         double ghx = 0, ghy = 0;
         for (int i = 0; i < 3; ++i) {
-          const int j = (i + 1) % 3, k = (i + 2) % 3;
-          ghx += hv[i] * (geo.vy[j] - geo.vy[k]) * inv2a;
-          ghy += hv[i] * (geo.vx[k] - geo.vx[j]) * inv2a;
+          const int j = (i + 1) % 3, m = (i + 2) % 3;
+          ghx += hv[i] * (geo.vy[j] - geo.vy[m]) * inv2a;
+          ghy += hv[i] * (geo.vx[m] - geo.vx[j]) * inv2a;
         }
-        gw[0] = mesh_.cell_bed_gradient[c][0] + ghx;
-        gw[1] = mesh_.cell_bed_gradient[c][1] + ghy;
+        gwx = mesh_.cell_bed_gradient[c][0] + ghx;
+        gwy = mesh_.cell_bed_gradient[c][1] + ghy;
       } else {
-        gw[0] = g0x, gw[1] = g0y;
-      }
-      for (int v = 1; second && v < NP; ++v) {
-        const double d[3] = {dq[v][0], dq[v][1], dq[v][2]};
-        if (ngp == 1)
-          limited_gradient<3>(limiter, geo.stencil, d, px, py, grad[v][0], grad[v][1]);
-        else
-          limited_gradient<6>(limiter, geo.stencil, d, px, py, grad[v][0], grad[v][1]);
+        gwx = g0x, gwy = g0y;
       }
     }
     // values at the edge points, and the well-balanced bed source
@@ -374,7 +434,8 @@ void Solver<Model>::reconstruct() {
     for (int i = 0; i < 3; ++i) {
       const int e = geo.edge[i], j = i == 2 ? 0 : i + 1;
       double pressure_sum = 0.0;
-      for (int g = 0; g < ngp; ++g) {
+      double* out = &pts_[static_cast<std::size_t>(geo.slot[i])];
+      for (int g = 0; g < NGP; ++g) {
         const double s = s_of[i][g];
         double Q[NP];
         if (!wet) {
@@ -385,23 +446,21 @@ void Solver<Model>::reconstruct() {
           } else {
             Q[0] = (1 - s) * hv[i] + s * hv[j];
           }
-          for (int v = 1; v < NP; ++v) Q[v] = P[v] + grad[v][0] * px[i * ngp + g] + grad[v][1] * py[i * ngp + g];
+          for (int v = 1; v < NP; ++v) Q[v] = P[v] + grad[v][0] * px[i * NGP + g] + grad[v][1] * py[i * NGP + g];
           if (!(Q[0] > 0.0)) {
             for (int v = 0; v < NP; ++v) Q[v] = 0.0;
           }
+          pressure_sum += gauss_weight[g] * model_.pressure(Q, gp_cos_[e * NGP + g]);
         }
-        double* out = &pts_[static_cast<std::size_t>(geo.slot[i]) + static_cast<std::size_t>(g) * NP];
-        for (int v = 0; v < NP; ++v) out[v] = Q[v];
-        if (wet) pressure_sum += gauss_w_[g] * model_.pressure(Q, gp_cos_[e * ngp + g]);
+        for (int v = 0; v < NP; ++v) out[g * NP + v] = Q[v];
       }
-      sbx += geo.len[i] * pressure_sum * geo.onx[i];
-      sby += geo.len[i] * pressure_sum * geo.ony[i];
+      sbx += pressure_sum * geo.lnx[i];
+      sby += pressure_sum * geo.lny[i];
     }
     if (wet) {
-      const double weight = model_.weight(P, slope_[c].cos_zeta);
-      const double inv_area = 1.0 / mesh_.area[c];
-      bed_source_[2 * c] = sbx * inv_area - weight * gw[0];
-      bed_source_[2 * c + 1] = sby * inv_area - weight * gw[1];
+      const double weight = model_.weight(P, geo.cos_zeta);
+      bed_source_[2 * c] = sbx - weight * gwx;
+      bed_source_[2 * c + 1] = sby - weight * gwy;
     } else {
       bed_source_[2 * c] = bed_source_[2 * c + 1] = 0.0;
     }
@@ -452,11 +511,7 @@ double Solver<Model>::compute_fluxes(const double* U) {
       H[f] = H[0] * Y;
     }
     for (int v = 0; v < NC; ++v) flux_[static_cast<std::size_t>(e) * NC + v] = H[v];
-    if (speed > 0.0) {
-      const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
-      const double radius = r >= 0 ? std::min(mesh_.inradius[l], mesh_.inradius[r]) : mesh_.inradius[l];
-      dt = std::min(dt, options_.cfl * radius / speed);
-    }
+    if (speed > 0.0) dt = std::min(dt, edge_cfl_radius_[e] / speed);
   }
   return dt;
 }
@@ -470,11 +525,11 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
+    const CellGeometry& geo = geometry_[c];
     double out = 0.0;
     for (int i = 0; i < 3; ++i) {
-      const int e = mesh_.cell_edges[c][i];
-      const double sign = mesh_.edge_cells[e][0] == c ? 1.0 : -1.0;
-      out += mesh_.edge_length[e] * std::max(0.0, sign * flux_[static_cast<std::size_t>(e) * NC]);
+      const double H = flux_[static_cast<std::size_t>(geo.edge[i]) * NC];
+      out += geo.len[i] * std::max(0.0, geo.side[i] == 0 ? H : -H);
     }
     const double content = U[c] * mesh_.area[c];
     drain_[c] = (out * dt > content) ? content / (out * dt) : 1.0;
@@ -523,24 +578,22 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
+    const CellGeometry& geo = geometry_[c];
     double acc[NC] = {};
     for (int i = 0; i < 3; ++i) {
-      const int e = mesh_.cell_edges[c][i];
-      const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
-      const double* H = &flux_[static_cast<std::size_t>(e) * NC];
-      double f = mesh_.edge_length[e];
-      if (draining) {
-        const int donor = H[0] > 0.0 ? l : r;
+      const double* H = &flux_[static_cast<std::size_t>(geo.edge[i]) * NC];
+      double f = geo.len[i];
+      if (draining) {  // the donor: the left cell when the flux is positive
+        const int donor = (H[0] > 0.0) == (geo.side[i] == 0) ? c : geo.nb[i];
         if (donor >= 0) f *= drain_[donor];
       }
-      if (l != c) f = -f;
+      if (geo.side[i] != 0) f = -f;
       for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
     }
     double Ue[NC], S[NC];
     load<NC>(Ustage, c, n, Ue);
     model_.explicit_source(Ue, slope_[c], S);
-    const double inv_area = 1.0 / mesh_.area[c];
-    for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * inv_area);
+    for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * geo.inv_area);
     Ue[Model::momentum_x] += dt * bed_source_[2 * c];
     Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
     // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
@@ -574,8 +627,10 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
       if (!std::isfinite(Uc[v])) bad = true;
     }
-    if (Uout[c] < 0.0) bad = true;
+    if (Uc[0] < 0.0) bad = true;
+    cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);  // the next stage's
   }
+  cell_.swap(next_);
   if (bad) {
     for (int c = 0; c < n; ++c) {
       bool cell_bad = Uout[c] < 0.0;
@@ -598,6 +653,7 @@ void Solver<Model>::fail(int c, const std::string& what) {
   s << "step " << steps + 1 << " at t = " << time << " s: cell " << c << " at (x, y) = (" << mesh_.centroid_x[c] << ", "
     << mesh_.centroid_y[c] << "): " << what << "; state restored to the last good step";
   U_ = U0_;
+  primitives_current_ = false;
   throw RunFailure(s.str());
 }
 
@@ -622,12 +678,13 @@ double Solver<Model>::step(double dt_max) {
   for (int stage = 0; stage < stages; ++stage) {
     {
       PhaseClock clock(times.seconds[0]);
+      // the primitives come from the last update; after a change from outside, from U_
+      if (!primitives_current_) compute_primitives(U_.data());
       build_active_set(U_.data());
       if (stage == 0) {
         last_active_ = static_cast<long>(active_cells_.size());
         active_cell_steps += last_active_;
       }
-      compute_primitives(U_.data());
     }
     { PhaseClock clock(times.seconds[1]); reconstruct(); }
     double dt_cfl;
@@ -663,6 +720,7 @@ double Solver<Model>::step(double dt_max) {
 template <class Model>
 void Solver<Model>::restore_previous() {
   U_ = U0_;
+  primitives_current_ = false;
   time -= last_dt;
   boundary_outflow -= last_outflow;
   fraction_source -= last_source;

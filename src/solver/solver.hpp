@@ -51,8 +51,12 @@ class Solver {
   int n_cells() const { return mesh_.n_cells; }
 
   // Conserved state, structure of arrays: cons(v)[cell].
-  double* cons(int v) { return U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells; }
   const double* cons(int v) const { return U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells; }
+  // The same, to write: the next step recomputes every cell's primitives from it.
+  double* mutable_cons(int v) {
+    primitives_current_ = false;
+    return U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells;
+  }
   void set_primitive(int c, const double* P);
   // Primitive state of a cell with desingularised velocities.
   void primitive(int c, double* P) const;
@@ -83,8 +87,14 @@ class Solver {
   Velocity velocity(const double* U, int c) const;
   double velocity_factor(double h, double M) const;  // desingularised 1/M
   void build_active_set(const double* U);
-  void compute_primitives(const double* U);
+  // The primitives of cell c from its conserved state Uc, and (last) the surface level used for
+  // the gradients: the flat rest level where the cell is partially flooded. One out-of-line
+  // function, so every caller gets the same bits.
+  void cell_primitives(int c, const double* Uc, double* out) const;
+  void compute_primitives(const double* U);  // every cell, into both buffers
   void reconstruct();
+  template <int NGP, bool SECOND, Limiter LIMITER>
+  void reconstruct_cells();
   double compute_fluxes(const double* U);
   void compute_drain_factors(const double* U, double dt);
   // returns the area integral of the implicit change of the transported fraction
@@ -102,24 +112,31 @@ class Solver {
   std::array<double, 2> gauss_t_{}, gauss_w_{};
   double eps4_;
 
-  // Per-cell geometry the reconstruction needs, precomputed once, stored cell by cell.
+  // Per-cell data of the reconstruction and the update, precomputed once, stored cell by cell
+  // (one stream per pass).
   struct CellGeometry {
-    GradientStencil stencil;        // neighbour offsets (ghosts mirrored) and gradient weights
     double vx[3], vy[3], vb[3];     // vertex offsets from the centroid, vertex beds
-    double onx[3], ony[3], len[3];  // outward unit normal and length of local edge i (vertices i, i+1)
-    int edge[3], slot[3];           // edge id; this side's first point in pts_
+    double lnx[3], lny[3];          // outward normal times length / area of local edge i (vertices i, i+1)
+    double len[3];                  // edge lengths
+    double inv_area, cos_zeta;
+    double partial_below;           // a cell thinner than this is partially flooded (-inf: never)
+    int nb[3], edge[3], slot[3];    // neighbour (-1: boundary); edge id; this side's first point in pts_
     unsigned char side[3];          // 0: the cell is the edge's left cell
   };
   std::vector<CellGeometry> geometry_;
+  std::vector<LeastSquaresStencil> least_squares_;  // per cell (Barth–Jespersen, none)
+  std::vector<PlaneStencil> planes_;                // per cell (minmod)
   std::vector<SlopeGeometry> slope_;          // per cell at the centroid
   std::vector<double> gp_cos_;                // per edge and Gauss point: cos zeta
+  std::vector<double> edge_cfl_radius_;       // per edge: cfl * the smaller inradius of its cells
   std::vector<std::array<double, 3>> sorted_bed_;  // per cell: vertex beds sorted
   std::vector<double> U_, U0_;                // conserved states
-  // per cell, cell by cell: the primitives and (last) the surface used for gradients, the flat
-  // rest level where the cell is partially flooded
+  // per cell, cell by cell: the primitives and (last) the surface used for gradients. Two
+  // buffers: a stage reads cell_ (its start) while its update writes the next stage's into
+  // next_; then they swap.
   static constexpr int NS = NP + 1;
-  std::vector<double> cell_;
-  std::vector<unsigned char> partial_;        // 1: partially flooded cell
+  std::vector<double> cell_, next_;
+  bool primitives_current_ = false;          // cell_ holds the primitives of U_
   std::vector<double> pts_;                   // reconstructed primitives at edge points: ((e*2+side)*ngp+g)*NP+v
   std::vector<double> bed_source_;            // per cell: x, y (well-balanced -weight grad b)
   std::vector<double> flux_;                  // per edge: NC components (per unit length)
@@ -128,7 +145,7 @@ class Solver {
   // the active set (SPEC §4): cells with material and their neighbours, and the edges of cells
   // with material, in mesh order; the marks say who is in
   std::vector<int> active_cells_, active_edges_;
-  std::vector<unsigned char> cell_mark_, edge_mark_;
+  std::vector<unsigned char> cell_mark_, edge_mark_, wet_;
   long last_active_ = 0;
   double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
 };

@@ -242,9 +242,9 @@ CaseResult run_case(const std::string& name, double size, const SchemeOptions& o
     }
   }
   for (int c = 0; c < m.n_cells; ++c) {
-    solver.cons(0)[c] = h[c];
-    solver.cons(1)[c] = hu[c];
-    solver.cons(2)[c] = hv[c];
+    solver.mutable_cons(0)[c] = h[c];
+    solver.mutable_cons(1)[c] = hu[c];
+    solver.mutable_cons(2)[c] = hv[c];
   }
   auto mass = [&] {
     double total = 0;
