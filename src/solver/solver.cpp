@@ -85,14 +85,17 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);
   next_ = cell_;
   geometry_.resize(n);
+  faces_.resize(n);
   if (options_.limiter == Limiter::minmod)
     planes_.resize(n);
   else
     least_squares_.resize(n);
   for (int c = 0; c < n; ++c) {
     CellGeometry& g = geometry_[c];
+    CellFaces& f = faces_[c];
     const double cx = mesh_.centroid_x[c], cy = mesh_.centroid_y[c];
-    g.inv_area = 1.0 / mesh_.area[c];
+    f.area = mesh_.area[c];
+    f.inv_area = 1.0 / mesh_.area[c];
     g.cos_zeta = slope_[c].cos_zeta;
     g.partial_below = options_.wet_dry_reconstruction ? sorted_bed_[c][2] - mesh_.cell_bed[c] : -INFINITY;
     for (int i = 0; i < 3; ++i) {
@@ -104,16 +107,17 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
     double dx[3], dy[3];
     for (int i = 0; i < 3; ++i) {
       const int e = mesh_.cell_edges[c][i];
-      g.edge[i] = e;
+      f.edge[i] = e;
       g.side[i] = mesh_.edge_cells[e][0] == c ? 0 : 1;
       const double sign = g.side[i] == 0 ? 1.0 : -1.0;
       const double onx = sign * mesh_.edge_nx[e], ony = sign * mesh_.edge_ny[e];
-      g.len[i] = mesh_.edge_length[e];
-      g.lnx[i] = g.len[i] * onx * g.inv_area;
-      g.lny[i] = g.len[i] * ony * g.inv_area;
+      const double len = mesh_.edge_length[e];
+      f.signed_len[i] = sign * len;
+      g.lnx[i] = len * onx * f.inv_area;
+      g.lny[i] = len * ony * f.inv_area;
       g.slot[i] = static_cast<int>((static_cast<std::size_t>(e) * 2 + g.side[i]) * ngp_ * NP);
       const int nb = mesh_.cell_neighbors[c][i];
-      g.nb[i] = nb;
+      f.nb[i] = nb;
       if (nb >= 0) {
         dx[i] = mesh_.centroid_x[nb] - cx;
         dy[i] = mesh_.centroid_y[nb] - cy;
@@ -350,6 +354,7 @@ void Solver<Model>::reconstruct_cells() {
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
     const CellGeometry& geo = geometry_[c];
+    const CellFaces& faces = faces_[c];
     const double* self = &cell_[static_cast<std::size_t>(c) * NS];
     double P[NP];
     for (int v = 0; v < NP; ++v) P[v] = self[v];
@@ -379,7 +384,7 @@ void Solver<Model>::reconstruct_cells() {
       double d[NP][3];  // neighbour minus cell: surface w (row 0) and the other primitives
       if constexpr (SECOND) {
         for (int m = 0; m < 3; ++m) {
-          const int nb = geo.nb[m];
+          const int nb = faces.nb[m];
           if (nb >= 0) {
             const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
             d[0][m] = other[NP] - wstar;
@@ -387,7 +392,7 @@ void Solver<Model>::reconstruct_cells() {
             for (int v = 1; v < NP; ++v) d[v][m] = nb_wet ? other[v] - P[v] : 0.0;
           } else {  // ghost state by the boundary kind
             double G[NP];
-            ghost(P, geo.edge[m], G);
+            ghost(P, faces.edge[m], G);
             d[0][m] = G[0] - h;
             for (int v = 1; v < NP; ++v) d[v][m] = G[v] - P[v];
           }
@@ -414,7 +419,7 @@ void Solver<Model>::reconstruct_cells() {
         const double scale = 3.0 * h / positive_sum;
         for (int i = 0; i < 3; ++i) hv[i] = hv[i] < 0.0 ? 0.0 : hv[i] * scale;
         // the surface gradient of the corrected plane: grad b + grad h, from barycentric gradients
-        const double inv2a = 0.5 * geo.inv_area;
+        const double inv2a = 0.5 * faces.inv_area;
         double ghx = 0, ghy = 0;
         for (int i = 0; i < 3; ++i) {
           const int j = (i + 1) % 3, m = (i + 2) % 3;
@@ -432,7 +437,7 @@ void Solver<Model>::reconstruct_cells() {
     //   (1/|T|) sum_edges l sum_g w_g p(U_g) n  -  weight(U_c) grad w_c
     double sbx = 0.0, sby = 0.0;
     for (int i = 0; i < 3; ++i) {
-      const int e = geo.edge[i], j = i == 2 ? 0 : i + 1;
+      const int e = faces.edge[i], j = i == 2 ? 0 : i + 1;
       double pressure_sum = 0.0;
       double* out = &pts_[static_cast<std::size_t>(geo.slot[i])];
       for (int g = 0; g < NGP; ++g) {
@@ -525,13 +530,11 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
-    const CellGeometry& geo = geometry_[c];
+    const CellFaces& faces = faces_[c];
     double out = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double H = flux_[static_cast<std::size_t>(geo.edge[i]) * NC];
-      out += geo.len[i] * std::max(0.0, geo.side[i] == 0 ? H : -H);
-    }
-    const double content = U[c] * mesh_.area[c];
+    for (int i = 0; i < 3; ++i)
+      out += std::max(0.0, faces.signed_len[i] * flux_[static_cast<std::size_t>(faces.edge[i]) * NC]);
+    const double content = U[c] * faces.area;
     drain_[c] = (out * dt > content) ? content / (out * dt) : 1.0;
   }
 }
@@ -553,7 +556,7 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
       limit = std::max(limit, bound(&cell_[static_cast<std::size_t>(nb) * NS], nb));
     } else {
       double G[NP];
-      ghost(self, geometry_[c].edge[k], G);
+      ghost(self, faces_[c].edge[k], G);
       limit = std::max(limit, bound(G, c));
     }
   }
@@ -578,22 +581,21 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
-    const CellGeometry& geo = geometry_[c];
+    const CellFaces& faces = faces_[c];
     double acc[NC] = {};
     for (int i = 0; i < 3; ++i) {
-      const double* H = &flux_[static_cast<std::size_t>(geo.edge[i]) * NC];
-      double f = geo.len[i];
+      const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+      double f = faces.signed_len[i];
       if (draining) {  // the donor: the left cell when the flux is positive
-        const int donor = (H[0] > 0.0) == (geo.side[i] == 0) ? c : geo.nb[i];
+        const int donor = (H[0] > 0.0) == (f > 0.0) ? c : faces.nb[i];
         if (donor >= 0) f *= drain_[donor];
       }
-      if (geo.side[i] != 0) f = -f;
       for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
     }
     double Ue[NC], S[NC];
     load<NC>(Ustage, c, n, Ue);
     model_.explicit_source(Ue, slope_[c], S);
-    for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * geo.inv_area);
+    for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
     Ue[Model::momentum_x] += dt * bed_source_[2 * c];
     Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
     // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
@@ -620,7 +622,7 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       }
       const double before = Uc[frac];
       model_.implicit_step(Uc, u, slope_[c], (1.0 - a0) * dt);
-      if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - before) * mesh_.area[c];
+      if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - before) * faces.area;
       if (h >= options_.dry_depth && h < options_.speed_limit_depth) limit_thin_speed(c, Uc);
     }
     for (int v = 0; v < NC; ++v) {

@@ -112,18 +112,23 @@ class Solver {
   std::array<double, 2> gauss_t_{}, gauss_w_{};
   double eps4_;
 
-  // Per-cell data of the reconstruction and the update, precomputed once, stored cell by cell
-  // (one stream per pass).
+  // Per-cell data, precomputed once, stored cell by cell: what the reconstruction reads, and
+  // (one cache line) what the draining and the update read.
   struct CellGeometry {
     double vx[3], vy[3], vb[3];     // vertex offsets from the centroid, vertex beds
     double lnx[3], lny[3];          // outward normal times length / area of local edge i (vertices i, i+1)
-    double len[3];                  // edge lengths
-    double inv_area, cos_zeta;
+    double cos_zeta;
     double partial_below;           // a cell thinner than this is partially flooded (-inf: never)
-    int nb[3], edge[3], slot[3];    // neighbour (-1: boundary); edge id; this side's first point in pts_
+    int slot[3];                    // this side's first point in pts_
     unsigned char side[3];          // 0: the cell is the edge's left cell
   };
+  struct alignas(64) CellFaces {
+    double signed_len[3];           // length of local edge i; negative where the cell is its right cell
+    double area, inv_area;
+    int edge[3], nb[3];             // edge id; neighbour (-1: boundary)
+  };
   std::vector<CellGeometry> geometry_;
+  std::vector<CellFaces> faces_;
   std::vector<LeastSquaresStencil> least_squares_;  // per cell (Barth–Jespersen, none)
   std::vector<PlaneStencil> planes_;                // per cell (minmod)
   std::vector<SlopeGeometry> slope_;          // per cell at the centroid
