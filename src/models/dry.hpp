@@ -87,7 +87,7 @@ struct DryModel {
       U[HU] = U[HV] = 0.0;
       return;
     }
-    const double normal = std::fmax(0.0, h * (param.gravity * s.cos_zeta + s.kappa * u * u));
+    const double normal = std::max(0.0, h * (param.gravity * s.cos_zeta + s.kappa * u * u));
     coulomb_projection(U[HU], U[HV], dt * tan_delta * normal);
   }
 };

@@ -95,4 +95,33 @@ inline void least_squares_gradient(const LeastSquaresStencil& st, const double* 
   if constexpr (CLIP) clip_gradient<NPTS>(df, px, py, gx, gy);
 }
 
+// Four values at once (lanes: the surface and the other primitives; unused lanes zero), with the
+// same arithmetic lane by lane as least_squares_gradient and clip_gradient: one vector division
+// for all of them.
+using Lanes = double __attribute__((vector_size(32)));
+
+template <int NPTS, bool CLIP>
+inline void least_squares_gradients(const LeastSquaresStencil& st, const Lanes* df, const double* px, const double* py,
+                                    Lanes& gx, Lanes& gy) {
+  gx = st.wx[0] * df[0] + st.wx[1] * df[1] + st.wx[2] * df[2];
+  gy = st.wy[0] * df[0] + st.wy[1] * df[1] + st.wy[2] * df[2];
+  if constexpr (CLIP) {
+    const Lanes zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    auto max = [](Lanes a, Lanes b) -> Lanes { return a < b ? b : a; };  // std::max, lane by lane
+    auto min = [](Lanes a, Lanes b) -> Lanes { return b < a ? b : a; };  // std::min
+    const Lanes fmax = max(max(zero, df[0]), max(df[1], df[2]));
+    const Lanes fmin = min(min(zero, df[0]), min(df[1], df[2]));
+    Lanes dmax = zero, dmin = zero;
+    for (int m = 0; m < NPTS; ++m) {
+      const Lanes d = gx * px[m] + gy * py[m];
+      dmax = max(dmax, d);
+      dmin = min(dmin, d);
+    }
+    Lanes phi = dmax > fmax ? fmax / dmax : one;
+    phi = dmin < fmin ? min(phi, fmin / dmin) : phi;
+    gx *= phi;
+    gy *= phi;
+  }
+}
+
 }  // namespace granfv

@@ -348,11 +348,20 @@ template <class Model>
 template <int NGP, bool SECOND, Limiter LIMITER>
 void Solver<Model>::reconstruct_cells() {
   constexpr int NPTS = 3 * NGP;
+  constexpr int prefetch_distance = 8;  // cells ahead (measured: docs/performance.md)
   const int na = static_cast<int>(active_cells_.size());
   const double gt[2] = {gauss_t_[0], gauss_t_[1]}, gauss_weight[2] = {gauss_w_[0], gauss_w_[1]};
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
+    if constexpr (SECOND) {
+      // the neighbours' primitives are the loads this loop waits for: ask for a later cell's early
+      if (k + prefetch_distance < na) {
+        const CellFaces& later = faces_[active_cells_[k + prefetch_distance]];
+        for (int m = 0; m < 3; ++m)
+          if (later.nb[m] >= 0) __builtin_prefetch(&cell_[static_cast<std::size_t>(later.nb[m]) * NS]);
+      }
+    }
     const CellGeometry& geo = geometry_[c];
     const CellFaces& faces = faces_[c];
     const double* self = &cell_[static_cast<std::size_t>(c) * NS];
@@ -381,29 +390,37 @@ void Solver<Model>::reconstruct_cells() {
     // follows the bed: the well-balanced first order of Kurganov & Petrova (2007) too
     if (wet && !partial) {
       double g0x = 0.0, g0y = 0.0;
-      double d[NP][3];  // neighbour minus cell: surface w (row 0) and the other primitives
       if constexpr (SECOND) {
+        // neighbour minus cell, lane 0 the surface w, lanes 1.. the other primitives
+        static_assert(NP <= 4, "the gradients take four lanes");
+        Lanes d[3];
         for (int m = 0; m < 3; ++m) {
+          d[m] = Lanes{0.0, 0.0, 0.0, 0.0};
           const int nb = faces.nb[m];
           if (nb >= 0) {
             const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
-            d[0][m] = other[NP] - wstar;
+            d[m][0] = other[NP] - wstar;
             const bool nb_wet = other[0] > 0.0;
-            for (int v = 1; v < NP; ++v) d[v][m] = nb_wet ? other[v] - P[v] : 0.0;
+            for (int v = 1; v < NP; ++v) d[m][v] = nb_wet ? other[v] - P[v] : 0.0;
           } else {  // ghost state by the boundary kind
             double G[NP];
             ghost(P, faces.edge[m], G);
-            d[0][m] = G[0] - h;
-            for (int v = 1; v < NP; ++v) d[v][m] = G[v] - P[v];
+            d[m][0] = G[0] - h;
+            for (int v = 1; v < NP; ++v) d[m][v] = G[v] - P[v];
           }
         }
-        for (int v = 0; v < NP; ++v) {
-          double& gx = v == 0 ? g0x : grad[v][0];
-          double& gy = v == 0 ? g0y : grad[v][1];
-          if constexpr (LIMITER == Limiter::minmod)
-            minmod_gradient<NPTS>(planes_[c], d[v], px, py, gx, gy);
-          else
-            least_squares_gradient<NPTS, LIMITER == Limiter::barth_jespersen>(least_squares_[c], d[v], px, py, gx, gy);
+        if constexpr (LIMITER == Limiter::minmod) {
+          for (int v = 0; v < NP; ++v) {
+            const double df[3] = {d[0][v], d[1][v], d[2][v]};
+            double& gx = v == 0 ? g0x : grad[v][0];
+            double& gy = v == 0 ? g0y : grad[v][1];
+            minmod_gradient<NPTS>(planes_[c], df, px, py, gx, gy);
+          }
+        } else {
+          Lanes gx, gy;
+          least_squares_gradients<NPTS, LIMITER == Limiter::barth_jespersen>(least_squares_[c], d, px, py, gx, gy);
+          g0x = gx[0], g0y = gy[0];
+          for (int v = 1; v < NP; ++v) grad[v][0] = gx[v], grad[v][1] = gy[v];
         }
       }
       // depths at the vertices; where the surface would fall below the bed, move the plane so the
