@@ -38,6 +38,10 @@ inline void load(const double* U, int c, int n, double* local) {
   for (int v = 0; v < NC; ++v) local[v] = U[static_cast<std::size_t>(v) * n + c];
 }
 
+// Gathers from neighbours are the loads the cell loops wait for: they are requested this many
+// cells ahead (4, 8 and 16 measured alike).
+constexpr int prefetch_distance = 8;
+
 }  // namespace
 
 template <class Model>
@@ -177,6 +181,10 @@ void Solver<Model>::build_active_set(const double* U) {
   // coming updates would not write is made the dry one it has in cell_
   for (int c : active_cells_)
     if (!cell_mark_[c]) std::copy_n(&cell_[static_cast<std::size_t>(c) * NS], NS, &next_[static_cast<std::size_t>(c) * NS]);
+  // an edge leaving the set has dry cells on both sides: its flux is zero, as if computed (the
+  // draining and the update of a cell still in the set read it)
+  for (int e : active_edges_)
+    if (!edge_mark_[e]) std::fill_n(&flux_[static_cast<std::size_t>(e) * NC], NC, 0.0);
   active_cells_.clear();
   active_edges_.clear();
   for (int c = 0; c < n; ++c)
@@ -348,7 +356,6 @@ template <class Model>
 template <int NGP, bool SECOND, Limiter LIMITER>
 void Solver<Model>::reconstruct_cells() {
   constexpr int NPTS = 3 * NGP;
-  constexpr int prefetch_distance = 8;  // cells ahead (measured: docs/performance.md)
   const int na = static_cast<int>(active_cells_.size());
   const double gt[2] = {gauss_t_[0], gauss_t_[1]}, gauss_weight[2] = {gauss_w_[0], gauss_w_[1]};
 #pragma omp parallel for schedule(static)
@@ -598,6 +605,11 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
+    if (draining && k + prefetch_distance < na) {  // the neighbours' draining factors, early
+      const CellFaces& later = faces_[active_cells_[k + prefetch_distance]];
+      for (int m = 0; m < 3; ++m)
+        if (later.nb[m] >= 0) __builtin_prefetch(&drain_[later.nb[m]]);
+    }
     const CellFaces& faces = faces_[c];
     double acc[NC] = {};
     for (int i = 0; i < 3; ++i) {
