@@ -144,15 +144,19 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   for (int e = 0; e < mesh_.n_edges; ++e)
     if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
   cell_mark_.assign(n, 0);
-  wet_.assign(n, 0);
+  ring_.assign(n, 0);
+  ring2_.assign(n, 0);
   edge_mark_.assign(mesh_.n_edges, 0);
 }
 
 template <class Model>
-void Solver<Model>::build_active_set(const double* U) {
-  // Cells with material, their neighbours (which may receive some), and the edges of cells with
-  // material. Every other cell is dry with dry neighbours: its update is exactly zero and its
-  // edges carry no flux, so skipping them changes no bit of the result.
+void Solver<Model>::build_active_set(const double* U, int rings) {
+  // Once per step, for all its stages: the cells within `rings` neighbours of a cell with
+  // material (one stage moves material at most into a neighbour, so every cell that holds some at
+  // a stage's start, and its neighbours, are in), and the edges with a cell within rings - 1 of
+  // one on either side (so the edges of every cell holding material at a stage's start). Every
+  // other cell is dry with dry neighbours at every stage: its update is exactly zero and its edges
+  // carry no flux, so skipping them changes no bit of the result.
   const int n = mesh_.n_cells, ne = mesh_.n_edges;
   if (!options_.active_set) {
     if (static_cast<int>(active_cells_.size()) != n) {
@@ -164,18 +168,26 @@ void Solver<Model>::build_active_set(const double* U) {
     }
     return;
   }
-  // gathers, not scatters: every mark is written by one thread
+  // ring r (cells within r neighbours of material) by gathers from ring r - 1: every mark is
+  // written by one thread
+  unsigned char* inner = ring_.data();
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) wet_[c] = U[c] > 0.0;
+  for (int c = 0; c < n; ++c) inner[c] = U[c] > 0.0;
+  for (int r = 1; r <= rings; ++r) {
+    if (r == rings) {  // the edges from the ring inside the last
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) {
-    const auto& nb = mesh_.cell_neighbors[c];
-    cell_mark_[c] = wet_[c] | (nb[0] >= 0 && wet_[nb[0]]) | (nb[1] >= 0 && wet_[nb[1]]) | (nb[2] >= 0 && wet_[nb[2]]);
-  }
+      for (int e = 0; e < ne; ++e) {
+        const int right = mesh_.edge_cells[e][1];
+        edge_mark_[e] = inner[mesh_.edge_cells[e][0]] | (right >= 0 && inner[right]);
+      }
+    }
+    unsigned char* next = r == rings ? cell_mark_.data() : (inner == ring_.data() ? ring2_.data() : ring_.data());
 #pragma omp parallel for schedule(static)
-  for (int e = 0; e < ne; ++e) {
-    const int r = mesh_.edge_cells[e][1];
-    edge_mark_[e] = wet_[mesh_.edge_cells[e][0]] | (r >= 0 && wet_[r]);
+    for (int c = 0; c < n; ++c) {
+      const auto& nb = mesh_.cell_neighbors[c];
+      next[c] = inner[c] | (nb[0] >= 0 && inner[nb[0]]) | (nb[1] >= 0 && inner[nb[1]]) | (nb[2] >= 0 && inner[nb[2]]);
+    }
+    inner = next;
   }
   // a cell leaving the set is dry and stays so until it comes back: its entry in the buffer the
   // coming updates would not write is made the dry one it has in cell_
@@ -711,8 +723,8 @@ double Solver<Model>::step(double dt_max) {
       PhaseClock clock(times.seconds[0]);
       // the primitives come from the last update; after a change from outside, from U_
       if (!primitives_current_) compute_primitives(U_.data());
-      build_active_set(U_.data());
       if (stage == 0) {
+        build_active_set(U_.data(), stages);
         last_active_ = static_cast<long>(active_cells_.size());
         active_cell_steps += last_active_;
       }

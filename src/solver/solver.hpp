@@ -75,9 +75,9 @@ class Solver {
   // the integral of the implicit source of the transported fraction (the mixture's dilatancy
   // source s_s over the area and time): m_s changes by this and by boundary fluxes only
   double fraction_source = 0.0, last_source = 0.0;
-  long active_cell_steps = 0;  // cells computed, summed over steps (first stage's active set)
+  long active_cell_steps = 0;  // cells computed, summed over steps (the step's active set)
   int active_cells() const { return static_cast<int>(active_cells_.size()); }
-  // The cells of the last stage's active set: every cell with material is among them.
+  // The cells of the last step's active set: every cell with material is among them.
   const std::vector<int>& active_cell_list() const { return active_cells_; }
   long cell_steps = 0;
   PhaseTimes times;
@@ -86,7 +86,7 @@ class Solver {
   struct Velocity { double u, v; };
   Velocity velocity(const double* U, int c) const;
   double velocity_factor(double h, double M) const;  // desingularised 1/M
-  void build_active_set(const double* U);
+  void build_active_set(const double* U, int rings);
   // The primitives of cell c from its conserved state Uc, and (last) the surface level used for
   // the gradients: the flat rest level where the cell is partially flooded. One out-of-line
   // function, so every caller gets the same bits.
@@ -147,10 +147,10 @@ class Solver {
   std::vector<double> flux_;                  // per edge: NC components (per unit length)
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
   std::vector<int> boundary_edges_;
-  // the active set (SPEC §4): cells with material and their neighbours, and the edges of cells
-  // with material, in mesh order; the marks say who is in
+  // the active set (SPEC §4), built once per step: the cells within one neighbour per stage of a
+  // cell with material, and their edges, in mesh order; the marks say who is in
   std::vector<int> active_cells_, active_edges_;
-  std::vector<unsigned char> cell_mark_, edge_mark_, wet_;
+  std::vector<unsigned char> cell_mark_, edge_mark_, ring_, ring2_;  // ring_, ring2_: inner rings
   long last_active_ = 0;
   double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
 };
