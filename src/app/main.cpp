@@ -317,7 +317,10 @@ int main(int argc, char** argv) {
       std::printf("phases:");
       for (int i = 0; i < PhaseTimes::n; ++i)
         std::printf(" %s %.1f ns", PhaseTimes::names[i], 1e9 * s.phases.seconds[i] / static_cast<double>(s.cell_steps));
-      std::printf("\nwrote %d VTU files; open in ParaView: %s\n", s.outputs_written, s.pvd.c_str());
+      std::printf("\nwall: solver %.2f s, outputs and checkpoints %.2f s, per-step checks and diagnostics %.2f s, other %.2f s\n",
+                  s.solver_seconds, s.output_seconds, s.check_seconds,
+                  s.wall_seconds - s.solver_seconds - s.output_seconds - s.check_seconds);
+      std::printf("wrote %d VTU files; open in ParaView: %s\n", s.outputs_written, s.pvd.c_str());
       return 0;
     }
   } catch (const InputError& e) {

@@ -92,6 +92,9 @@ int locate(const Mesh& m, double x, double y) {
   return -1;
 }
 
+// |u| of a primitive state (h, u, v, ...)
+inline double speed_of(const double* P) { return std::sqrt(P[1] * P[1] + P[2] * P[2]); }
+
 // Running per-cell peaks and the output fields.
 template <class Model>
 class FieldRecorder {
@@ -103,7 +106,7 @@ class FieldRecorder {
     for (int c = 0; c < s_.n_cells(); ++c) {
       double P[Model::n_prim];
       s_.primitive(c, P);
-      track(c, P[0], std::hypot(P[1], P[2]));
+      track(c, P[0], speed_of(P));
     }
   }
   void track(int c, double h, double speed) {
@@ -126,7 +129,7 @@ class FieldRecorder {
     for (int c = 0; c < n; ++c) {
       double P[Model::n_prim];
       s_.primitive(c, P);
-      const double sp = std::hypot(P[1], P[2]);
+      const double sp = speed_of(P);
       h.values.push_back(P[0]);
       if (scene_.physical_frame) {
         const auto d = chute_.downslope(m.centroid_x[c]);  // u e_downslope + v e_y
@@ -285,7 +288,9 @@ class Run {
         if (solver_.steps >= sc_.max_steps)
           throw RunFailure("reached max_steps = " + std::to_string(sc_.max_steps) + " at t = " + std::to_string(solver_.time) + " s");
         const double dt = solver_.step(schedule_[next] - solver_.time);
+        auto t0 = std::chrono::steady_clock::now();
         check_step(dt, schedule_[next]);
+        auto t1 = std::chrono::steady_clock::now();
         if (schedule_[next] - solver_.time <= 1e-12 * std::max(1.0, sc_.end_time)) {
           solver_.time = schedule_[next];
           write_output();
@@ -293,7 +298,11 @@ class Run {
           if (sc_.checkpoint_interval > 0 && (sum_.outputs_written % sc_.checkpoint_interval == 0 || next == schedule_.size()))
             write_checkpoint_file(next);
         }
+        auto t2 = std::chrono::steady_clock::now();
         write_diagnostics(dt);
+        auto t3 = std::chrono::steady_clock::now();
+        sum_.check_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
+        sum_.output_seconds += std::chrono::duration<double>(t2 - t1).count();
         progress.update(solver_.time, solver_.steps, next == schedule_.size());
       }
     } catch (const RunFailure&) {
@@ -363,45 +372,71 @@ class Run {
         << " s fell below min_time_step = " << sc_.min_time_step << " s (time-step collapse)";
       throw RunFailure(s.str());
     }
-    step_stats_ = Stats{};
-    for (int c : solver_.active_cell_list()) {
-      double P[Model::n_prim];
-      solver_.primitive(c, P);
-      const double speed = std::hypot(P[1], P[2]);
-      add(c, P, speed);
-      if (speed > sc_.numerics.max_speed) {
-        solver_.restore_previous();
-        std::ostringstream s;
-        s << "step " << solver_.steps + 1 << " at t = " << solver_.time << " s: cell " << c << " at (x, y) = ("
-          << mesh_.centroid_x[c] << ", " << mesh_.centroid_y[c] << ") reached the speed " << speed << " m/s (h = " << P[0]
-          << " m) above numerics.max_speed = " << sc_.numerics.max_speed << " m/s; state restored to the last good step";
-        throw RunFailure(s.str());
+    // in fixed blocks of cells, summed in block order: the same bits for any thread count
+    const std::vector<int>& cells = solver_.active_cell_list();
+    const int na = static_cast<int>(cells.size());
+    const int blocks = (na + stats_block - 1) / stats_block;
+    block_stats_.assign(blocks, Stats{});
+    int first_too_fast = na;
+#pragma omp parallel for schedule(static) reduction(min : first_too_fast)
+    for (int b = 0; b < blocks; ++b) {
+      Stats st;
+      for (int k = b * stats_block; k < std::min(na, (b + 1) * stats_block); ++k) {
+        const int c = cells[k];
+        double P[Model::n_prim];
+        solver_.primitive(c, P);
+        const double speed = speed_of(P);
+        add(st, c, P, speed);
+        if (speed > sc_.numerics.max_speed) first_too_fast = std::min(first_too_fast, k);
       }
+      block_stats_[b] = st;
     }
-    for (int c : solver_.active_cell_list()) {
+    if (first_too_fast < na) {
+      const int c = cells[first_too_fast];
       double P[Model::n_prim];
       solver_.primitive(c, P);
-      recorder_.track(c, P[0], std::hypot(P[1], P[2]));
+      solver_.restore_previous();
+      std::ostringstream s;
+      s << "step " << solver_.steps + 1 << " at t = " << solver_.time << " s: cell " << c << " at (x, y) = ("
+        << mesh_.centroid_x[c] << ", " << mesh_.centroid_y[c] << ") reached the speed " << speed_of(P) << " m/s (h = " << P[0]
+        << " m) above numerics.max_speed = " << sc_.numerics.max_speed << " m/s; state restored to the last good step";
+      throw RunFailure(s.str());
+    }
+    step_stats_ = Stats{};
+    for (const Stats& st : block_stats_) {
+      step_stats_.mass += st.mass;
+      step_stats_.solid += st.solid;
+      step_stats_.ke += st.ke;
+      step_stats_.vmax = std::max(step_stats_.vmax, st.vmax);
+      step_stats_.front = std::max(step_stats_.front, st.front);
+    }
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < na; ++k) {
+      double P[Model::n_prim];
+      solver_.primitive(cells[k], P);
+      recorder_.track(cells[k], P[0], speed_of(P));
     }
   }
 
   struct Stats {
     double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
   };
-  void add(int c, const double* P, double speed) {
+  static constexpr int stats_block = 1024;
+  std::vector<Stats> block_stats_;
+  void add(Stats& st, int c, const double* P, double speed) const {
     const double a = mesh_.area[c];
-    step_stats_.mass += solver_.cons(0)[c] * a;
-    step_stats_.solid += solver_.cons(Model::fraction_component >= 0 ? Model::fraction_component : 0)[c] * a;
-    step_stats_.ke += 0.5 * solver_.model().mass_of_prim(P) * speed * speed * a;
-    if (P[0] > 0) step_stats_.vmax = std::max(step_stats_.vmax, speed);
-    if (P[0] > sc_.front_depth) step_stats_.front = std::max(step_stats_.front, mesh_.centroid_x[c]);
+    st.mass += solver_.cons(0)[c] * a;
+    st.solid += solver_.cons(Model::fraction_component >= 0 ? Model::fraction_component : 0)[c] * a;
+    st.ke += 0.5 * solver_.model().mass_of_prim(P) * speed * speed * a;
+    if (P[0] > 0) st.vmax = std::max(st.vmax, speed);
+    if (P[0] > sc_.front_depth) st.front = std::max(st.front, mesh_.centroid_x[c]);
   }
   Stats full_stats() {
     step_stats_ = Stats{};
     for (int c = 0; c < mesh_.n_cells; ++c) {
       double P[Model::n_prim];
       solver_.primitive(c, P);
-      add(c, P, std::hypot(P[1], P[2]));
+      add(step_stats_, c, P, speed_of(P));
     }
     return step_stats_;
   }

@@ -25,6 +25,8 @@ struct RunSummary {
   long cell_steps = 0;           // steps times all cells
   long active_cell_steps = 0;    // cells computed (the active set), summed over steps
   double wall_seconds = 0, solver_seconds = 0;
+  double output_seconds = 0;  // VTU fields, the .pvd and checkpoints
+  double check_seconds = 0;   // per-step checks, peaks and the diagnostics CSV
   double mass_initial = 0, mass_final = 0, mass_outflow = 0;
   double relative_mass_error = 0;  // (final + outflow - initial) / initial
   int outputs_written = 0;

@@ -69,7 +69,7 @@ void write_vtu(const std::string& path, const Mesh& mesh, const ChuteProfile& ch
   writer->SetInputData(grid);
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();  // raw binary
-  writer->SetCompressorTypeToZLib();
+  writer->SetCompressorTypeToLZ4();  // several times faster than zlib to write; ParaView reads both
   if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + tmp);
   std::filesystem::rename(tmp, path);
 }

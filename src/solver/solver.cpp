@@ -225,20 +225,6 @@ void Solver<Model>::set_primitive(int c, const double* P) {
 }
 
 template <class Model>
-typename Solver<Model>::Velocity Solver<Model>::velocity(const double* U, int c) const {
-  // Desingularised velocity (Kurganov & Petrova 2007, eq. 2.17): u = sqrt(2) h q / sqrt(h^4 +
-  // max(h^4, eps^4)), written for q = M u with the inertial mass M (h dry, rho h mixture).
-  double local[NC];
-  load<NC>(U, c, mesh_.n_cells, local);
-  const double h = model_.depth(local), M = model_.inertial_mass(local);
-  if (!(h > 0.0) || !(M > 0.0)) return {0.0, 0.0};
-  const double qx = local[Model::momentum_x], qy = local[Model::momentum_y];
-  if (h * h * h * h >= eps4_) return {qx / M, qy / M};
-  const double f = velocity_factor(h, M);
-  return {qx * f, qy * f};
-}
-
-template <class Model>
 double Solver<Model>::velocity_factor(double h, double M) const {
   // u = q * factor: 1/M where h^4 >= eps^4, else sqrt(2) h (h/M) / sqrt(h^4 + eps^4)
   const double h4 = h * h * h * h;
@@ -254,15 +240,21 @@ double Solver<Model>::depth(int c) const {
 
 template <class Model>
 void Solver<Model>::primitive(int c, double* P) const {
-  double local[NC];
-  load<NC>(U_.data(), c, mesh_.n_cells, local);
-  const auto vel = velocity(U_.data(), c);
-  model_.primitive(local, vel.u, vel.v, P);
+  double S[NS];
+  const double* source = &cell_[static_cast<std::size_t>(c) * NS];  // the last update's
+  if (!primitives_current_) {
+    double local[NC];
+    load<NC>(U_.data(), c, mesh_.n_cells, local);
+    cell_primitives(c, local, S);
+    source = S;
+  }
+  for (int v = 0; v < NP; ++v) P[v] = source[v];
 }
 
 template <class Model>
 [[gnu::noinline]] void Solver<Model>::cell_primitives(int c, const double* Uc, double* out) const {
-  // desingularised velocity, as velocity()
+  // Desingularised velocity (Kurganov & Petrova 2007, eq. 2.17): u = sqrt(2) h q / sqrt(h^4 +
+  // max(h^4, eps^4)), written for q = M u with the inertial mass M (h dry, rho h mixture).
   const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
   double u = 0.0, v = 0.0;
   if (h > 0.0 && M > 0.0) {
@@ -582,7 +574,7 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
   // |u| + 2 c, the largest speed a Riemann problem between those states reaches (the front of a
   // rarefaction into a dry bed, Ritter). Momentum, not mass, is clipped.
   auto bound = [&](const double* P, int k) {
-    return P[0] > 0.0 ? std::hypot(P[1], P[2]) + 2.0 * model_.celerity(P, slope_[k].cos_zeta) : 0.0;
+    return P[0] > 0.0 ? std::sqrt(P[1] * P[1] + P[2] * P[2]) + 2.0 * model_.celerity(P, slope_[k].cos_zeta) : 0.0;
   };
   const double* self = &cell_[static_cast<std::size_t>(c) * NS];
   double limit = bound(self, c);
@@ -598,7 +590,7 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
   }
   const double M = model_.inertial_mass(Uc);
   const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y];
-  const double q = std::hypot(qx, qy);
+  const double q = std::sqrt(qx * qx + qy * qy);
   if (q > limit * M) {
     const double scale = limit * M / q;
     Uc[Model::momentum_x] = qx * scale;

@@ -58,7 +58,8 @@ class Solver {
     return U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells;
   }
   void set_primitive(int c, const double* P);
-  // Primitive state of a cell with desingularised velocities.
+  // Primitive state of a cell with desingularised velocities (after a step: the one the solver
+  // computed for the next stage).
   void primitive(int c, double* P) const;
   double depth(int c) const;
 
@@ -83,8 +84,6 @@ class Solver {
   PhaseTimes times;
 
  private:
-  struct Velocity { double u, v; };
-  Velocity velocity(const double* U, int c) const;
   double velocity_factor(double h, double M) const;  // desingularised 1/M
   void build_active_set(const double* U, int rings);
   // The primitives of cell c from its conserved state Uc, and (last) the surface level used for
