@@ -100,7 +100,15 @@ template <class Model>
 class FieldRecorder {
  public:
   FieldRecorder(const Solver<Model>& s, const ChuteProfile& chute, const Scene& scene)
-      : s_(s), chute_(chute), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0) {}
+      : s_(s), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0) {
+    if (scene_.physical_frame) {  // per cell: the downslope direction's (x, z) in the physical frame
+      downslope_.resize(2 * static_cast<std::size_t>(s.n_cells()));
+      for (int c = 0; c < s.n_cells(); ++c) {
+        const auto d = chute.downslope(s.mesh().centroid_x[c]);
+        downslope_[2 * c] = d[0], downslope_[2 * c + 1] = d[2];
+      }
+    }
+  }
 
   void track() {
     for (int c = 0; c < s_.n_cells(); ++c) {
@@ -124,26 +132,31 @@ class FieldRecorder {
   std::vector<CellField> fields() const {
     const int n = s_.n_cells();
     const Mesh& m = s_.mesh();
-    CellField h{"h", 1, {}}, vel{"velocity", 3, {}}, speed{"speed", 1, {}}, bed{"bed", 1, {}}, surface{"surface", 1, {}},
-        rest{"at_rest", 1, {}};
+    auto field = [n](const char* name, int components) {
+      return CellField{name, components, std::vector<double>(static_cast<std::size_t>(components) * n)};
+    };
+    CellField h = field("h", 1), vel = field("velocity", 3), speed = field("speed", 1), bed{"bed", 1, m.cell_bed},
+              surface = field("surface", 1), rest = field("at_rest", 1);
+#pragma omp parallel for schedule(static)
     for (int c = 0; c < n; ++c) {
       double P[Model::n_prim];
       s_.primitive(c, P);
       const double sp = speed_of(P);
-      h.values.push_back(P[0]);
-      if (scene_.physical_frame) {
-        const auto d = chute_.downslope(m.centroid_x[c]);  // u e_downslope + v e_y
-        vel.values.insert(vel.values.end(), {P[1] * d[0], P[2], P[1] * d[2]});
+      h.values[c] = P[0];
+      double* u = &vel.values[3 * static_cast<std::size_t>(c)];
+      if (scene_.physical_frame) {  // u e_downslope + v e_y
+        u[0] = P[1] * downslope_[2 * c], u[1] = P[2], u[2] = P[1] * downslope_[2 * c + 1];
       } else {
-        vel.values.insert(vel.values.end(), {P[1], P[2], 0.0});
+        u[0] = P[1], u[1] = P[2], u[2] = 0.0;
       }
-      speed.values.push_back(sp);
-      bed.values.push_back(m.cell_bed[c]);
-      surface.values.push_back(m.cell_bed[c] + P[0]);
-      rest.values.push_back(P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0);
+      speed.values[c] = sp;
+      surface.values[c] = m.cell_bed[c] + P[0];
+      rest.values[c] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
     }
-    std::vector<CellField> out = {h, vel, speed, bed, surface, rest, CellField{"h_max", 1, h_max_},
-                                  CellField{"speed_max", 1, speed_max_}};
+    std::vector<CellField> out;
+    for (CellField* f : {&h, &vel, &speed, &bed, &surface, &rest}) out.push_back(std::move(*f));
+    out.push_back(CellField{"h_max", 1, h_max_});
+    out.push_back(CellField{"speed_max", 1, speed_max_});
     for (int k = 0; k < Model::n_outputs; ++k) out.push_back(CellField{Model::output_names[k], 1, {}});
     if constexpr (Model::n_outputs > 0) {
       for (int c = 0; c < n; ++c) {
@@ -158,9 +171,9 @@ class FieldRecorder {
 
  private:
   const Solver<Model>& s_;
-  const ChuteProfile& chute_;
   const Scene& scene_;
   std::vector<double> h_max_, speed_max_;
+  std::vector<double> downslope_;
 };
 
 std::vector<double> output_schedule(const Scene& sc) {
@@ -213,7 +226,8 @@ class Run {
  public:
   Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model, std::vector<BoundaryCondition> bcs)
       : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), solver_(mesh, chute_, model, sc.numerics, std::move(bcs)),
-        recorder_(solver_, chute_, sc), schedule_(output_schedule(sc)), hash_(scene_hash(sc, mesh)) {}
+        recorder_(solver_, chute_, sc), vtu_(mesh, chute_, sc.physical_frame), schedule_(output_schedule(sc)),
+        hash_(scene_hash(sc, mesh)) {}
 
   RunSummary execute() {
     const auto wall_start = std::chrono::steady_clock::now();
@@ -281,7 +295,7 @@ class Run {
       while (next < schedule_.size()) {
         if (stop_signal.load() != 0 || (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
           sum_.interrupted = true;
-          write_vtu(base_ + "_interrupted.vtu", mesh_, chute_, sc_.physical_frame, recorder_.fields());
+          vtu_.write(base_ + "_interrupted.vtu", recorder_.fields());
           write_checkpoint_file(next);
           break;
         }
@@ -309,7 +323,7 @@ class Run {
       sigaction(SIGINT, &old_int, nullptr);
       sigaction(SIGTERM, &old_term, nullptr);
       progress.finish();
-      write_vtu(base_ + "_last_good.vtu", mesh_, chute_, sc_.physical_frame, recorder_.fields());
+      vtu_.write(base_ + "_last_good.vtu", recorder_.fields());
       write_checkpoint_file(next);
       throw;
     }
@@ -446,7 +460,7 @@ class Run {
     char name[64];
     std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
     const std::string file = sc_.name + name;
-    write_vtu((std::filesystem::path(dir_) / file).string(), mesh_, chute_, sc_.physical_frame, recorder_.fields());
+    vtu_.write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
     pvd_->add(solver_.time, file);
     ++sum_.outputs_written;
   }
@@ -504,6 +518,7 @@ class Run {
   ChuteProfile chute_;
   Solver<Model> solver_;
   FieldRecorder<Model> recorder_;
+  VtuWriter vtu_;
   std::vector<double> schedule_;
   std::uint64_t hash_;
   std::vector<int> probe_cells_;

@@ -28,8 +28,12 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
-void write_vtu(const std::string& path, const Mesh& mesh, const ChuteProfile& chute, bool physical,
-               const std::vector<CellField>& fields) {
+struct VtuWriter::Grid {
+  vtkNew<vtkUnstructuredGrid> grid;
+};
+
+VtuWriter::VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical)
+    : grid_(new Grid), n_cells_(mesh.n_cells) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   const int nn = static_cast<int>(mesh.node_x.size());
@@ -42,27 +46,36 @@ void write_vtu(const std::string& path, const Mesh& mesh, const ChuteProfile& ch
       points->SetPoint(i, mesh.node_x[i], mesh.node_y[i], mesh.node_b[i]);
     }
   }
-  vtkNew<vtkUnstructuredGrid> grid;
+  vtkUnstructuredGrid* grid = grid_->grid;
   grid->SetPoints(points);
   grid->Allocate(mesh.n_cells);
   for (int c = 0; c < mesh.n_cells; ++c) {
     vtkIdType ids[3] = {mesh.cell_nodes[c][0], mesh.cell_nodes[c][1], mesh.cell_nodes[c][2]};
     grid->InsertNextCell(VTK_TRIANGLE, 3, ids);
   }
-  for (const auto& f : fields) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(f.name.c_str());
-    a->SetNumberOfComponents(f.components);
-    a->SetNumberOfTuples(mesh.n_cells);
-    for (std::size_t i = 0; i < f.values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), f.values[i]);
-    grid->GetCellData()->AddArray(a);
-  }
   vtkNew<vtkDoubleArray> bed;
   bed->SetName("bed");
   bed->SetNumberOfTuples(nn);
   for (int i = 0; i < nn; ++i) bed->SetValue(i, mesh.node_b[i]);
   grid->GetPointData()->AddArray(bed);
+}
 
+VtuWriter::~VtuWriter() { delete grid_; }
+
+void VtuWriter::write(const std::string& path, const std::vector<CellField>& fields) const {
+  vtkUnstructuredGrid* grid = grid_->grid;
+  vtkCellData* data = grid->GetCellData();
+  data->Initialize();  // the last file's fields out
+  for (const auto& f : fields) {
+    if (f.values.size() != static_cast<std::size_t>(f.components) * n_cells_)
+      throw std::logic_error("VtuWriter: field " + f.name + " has the wrong size");
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(f.name.c_str());
+    a->SetNumberOfComponents(f.components);
+    // the field's own memory, not a copy (save = 1: VTK does not free it); it outlives the write
+    a->SetArray(const_cast<double*>(f.values.data()), static_cast<vtkIdType>(f.values.size()), 1);
+    data->AddArray(a);
+  }
   const std::string tmp = path + ".part";
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetFileName(tmp.c_str());
@@ -70,7 +83,9 @@ void write_vtu(const std::string& path, const Mesh& mesh, const ChuteProfile& ch
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();  // raw binary
   writer->SetCompressorTypeToLZ4();  // several times faster than zlib to write; ParaView reads both
-  if (writer->Write() != 1) throw std::runtime_error("VTK could not write " + tmp);
+  const bool written = writer->Write() == 1;
+  data->Initialize();  // no pointers into the caller's fields stay behind
+  if (!written) throw std::runtime_error("VTK could not write " + tmp);
   std::filesystem::rename(tmp, path);
 }
 

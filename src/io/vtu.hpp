@@ -18,9 +18,21 @@ struct CellField {
 };
 
 // Writes the mesh with cell fields; point data "bed". physical: points on the bent chute
-// (SPEC §2 embedding with e = b), else the flat (x, y, b) frame.
-void write_vtu(const std::string& path, const Mesh& mesh, const ChuteProfile& chute, bool physical,
-               const std::vector<CellField>& fields);
+// (SPEC §2 embedding with e = b), else the flat (x, y, b) frame. The points, triangles and bed
+// are built once per writer; each file adds only its fields.
+class VtuWriter {
+ public:
+  VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical);
+  ~VtuWriter();
+  VtuWriter(const VtuWriter&) = delete;
+  VtuWriter& operator=(const VtuWriter&) = delete;
+  void write(const std::string& path, const std::vector<CellField>& fields) const;
+
+ private:
+  struct Grid;
+  Grid* grid_;
+  int n_cells_;
+};
 
 class PvdWriter {
  public:
