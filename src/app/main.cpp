@@ -1,7 +1,7 @@
 // granfv: the command-line front (SPEC §6).
 //   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]...
 //   granfv info MSH
-//   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet]
+//   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet] [-setnumber NAME VALUE]... [--all-cells]
 //   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--limiter L] [--json FILE]
 //   granfv verify [CASE] [--size H] [--variant NAME] [--dry-depth D] [--speed-limit-depth D] [--threads N] [--csv]
 //                 [--cells-out CSV] [--list]
@@ -194,6 +194,24 @@ int command_verify_list() {
   return 0;
 }
 
+// -setnumber NAME VALUE: sets (or adds) a gmsh parameter
+void set_parameter(GeoParameters& params, const std::string& name, const std::string& text) {
+  double value;
+  try {
+    std::size_t used = 0;
+    value = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    throw InputError("command line", "-setnumber " + name, "expected a number, found \"" + text + "\"");
+  }
+  for (auto& [key, v] : params)
+    if (key == name) {
+      v = value;
+      return;
+    }
+  params.emplace_back(name, value);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -228,6 +246,11 @@ int main(int argc, char** argv) {
   run->add_option("--restart", restart, "continue from this checkpoint (OUT/<scene>.ckpt)");
   run->add_option("--threads", threads, "OpenMP threads");
   run->add_flag("--quiet", quiet, "no progress lines");
+  std::vector<std::string> run_setnumber;
+  run->add_option("--setnumber", run_setnumber, "NAME VALUE: override a [mesh.parameters] value of the scene")
+      ->expected(2)->take_all()->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  bool all_cells = false;
+  run->add_flag("--all-cells", all_cells, "compute every cell every step ([numerics] active_set = false)");
 
   auto* bench = app.add_subcommand("bench", "ns per cell-step of the dry model on a fully wet square");
   double bench_cells = 200000;
@@ -271,13 +294,7 @@ int main(int argc, char** argv) {
   try {
     if (*mesh) {
       GeoParameters params;
-      for (std::size_t i = 0; i + 1 < setnumber.size(); i += 2) {
-        try {
-          params.emplace_back(setnumber[i], std::stod(setnumber[i + 1]));
-        } catch (const std::exception&) {
-          throw InputError("command line", "-setnumber " + setnumber[i], "expected a number, found \"" + setnumber[i + 1] + "\"");
-        }
-      }
+      for (std::size_t i = 0; i + 1 < setnumber.size(); i += 2) set_parameter(params, setnumber[i], setnumber[i + 1]);
       if (msh.empty()) msh = "meshes/" + std::filesystem::path(geo).stem().string() + ".msh";
       const RawMesh raw = mesh_geo(geo, params);
       const Mesh m = build_mesh(raw);  // validate before writing
@@ -293,7 +310,10 @@ int main(int argc, char** argv) {
     }
     if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_limiter, bench_json);
     if (*run) {
-      const Scene scene = read_scene(scene_path);
+      Scene scene = read_scene(scene_path);
+      for (std::size_t i = 0; i + 1 < run_setnumber.size(); i += 2)
+        set_parameter(scene.geo_parameters, run_setnumber[i], run_setnumber[i + 1]);
+      if (all_cells) scene.numerics.active_set = false;
       RunOptions opt;
       opt.output_directory = out_dir;
       opt.threads = threads;

@@ -259,12 +259,8 @@ template <class Model>
   double u = 0.0, v = 0.0;
   if (h > 0.0 && M > 0.0) {
     const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y];
-    if (h * h * h * h >= eps4_) {
-      u = qx / M, v = qy / M;
-    } else {
-      const double f = velocity_factor(h, M);
-      u = qx * f, v = qy * f;
-    }
+    const double f = velocity_factor(h, M);
+    u = qx * f, v = qy * f;
   }
   double P[NP];
   model_.primitive(Uc, u, v, P);

@@ -57,6 +57,15 @@ done
 sed -e "s|../../geo/|$src/geo/|" -e 's/^end = 3.0/end = 0.3/' "$src/tests/data/cap_on_plain_chute.toml" > "$work/short.toml"
 check "progress lines" 0 "ETA" "$granfv" run "$work/short.toml" --out "$work/out_short"
 check "quiet" 0 "wrote" "$granfv" run "$work/short.toml" --out "$work/out_short" --quiet
+# -setnumber on run overrides a mesh parameter (a finer mesh: more cell-steps per step);
+# --all-cells computes every cell (100 % active)
+cells_of() { awk '/cell-steps,/{print $4 / $2}' "$work/out"; }  # cell-steps / steps
+coarse=$(cells_of)
+check "run -setnumber" 0 "wrote" "$granfv" run "$work/short.toml" --out "$work/out_fine" --quiet -setnumber size_far 0.015
+fine=$(cells_of)
+awk "BEGIN{exit !($fine > 2 * $coarse)}" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: -setnumber size_far 0.015 gave $fine cells against $coarse at 0.03"; }
+check "run -setnumber not a number" 2 "-setnumber size_far: expected a number" "$granfv" run "$work/short.toml" --out "$work/out_x" -setnumber size_far 1x
+check "all cells" 0 "active set: 100.0% of the cell-steps computed" "$granfv" run "$work/short.toml" --out "$work/out_all" --quiet --all-cells
 grep -q "ETA" "$work/out" && { failed=$((failed + 1)); echo "FAIL: --quiet printed progress"; } || passed=$((passed + 1))
 
 echo "$passed passed, $failed failed"
