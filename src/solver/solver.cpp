@@ -631,7 +631,11 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
     if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
     // the stage's output, a convex combination with the step's start (SSP)
     double Uc[NC];
-    for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+    if (a0 == 0.0) {  // the first stage: the state is the Euler step's (= 0 U0 + 1 Ue, but for the sign of a zero)
+      for (int v = 0; v < NC; ++v) Uc[v] = Ue[v];
+    } else {
+      for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+    }
     // implicit part (friction, drag: models) on the stage's output, over the weight (1 - a0) dt
     // this stage carries: then a state whose driving stress stays below the Coulomb bound comes
     // exactly to rest, which a projection of E(U) alone, averaged with U0, never reaches.
