@@ -54,14 +54,25 @@ struct MixtureModel {
   };
   Parameters param;
 
-  MixtureModel() = default;
-  explicit MixtureModel(Parameters p) : param(p) {}
+  // tan(delta), tan(89 deg - delta), tan(89 deg): mu_s = tan(delta + psi) by the addition formula
+  double tan_delta = 0.0, tan_limit = 0.0, tan_max = 0.0;
+  double inverse_solid_density = 0.0, inverse_fluid_density = 0.0;  // 1 / rho~ (0 for a zero density)
+
+  MixtureModel() : MixtureModel(Parameters{}) {}
+  explicit MixtureModel(Parameters p)
+      : param(p),
+        tan_delta(std::tan(p.basal_friction_angle)),
+        tan_limit(std::tan(max_friction_angle - p.basal_friction_angle)),
+        tan_max(std::tan(max_friction_angle)),
+        inverse_solid_density(p.solid_density > 0.0 ? 1.0 / p.solid_density : 0.0),
+        inverse_fluid_density(p.fluid_density > 0.0 ? 1.0 / p.fluid_density : 0.0) {}
+  static constexpr double max_friction_angle = 89.0 * M_PI / 180.0;
 
   double density(double phi) const { return param.solid_density * phi + param.fluid_density * (1.0 - phi); }
 
   double depth(const double* U) const {
     const double fluid = U[M] - U[MS];
-    return U[MS] / param.solid_density + (fluid > 0.0 && param.fluid_density > 0.0 ? fluid / param.fluid_density : 0.0);
+    return U[MS] * inverse_solid_density + (fluid > 0.0 ? fluid * inverse_fluid_density : 0.0);
   }
   double inertial_mass(const double* U) const { return U[M]; }
   double mass_of_prim(const double* P) const { return density(P[3]) * P[0]; }
@@ -131,8 +142,14 @@ struct MixtureModel {
     c.pore_pressure = rho * g_c * h - c.effective_stress;
     c.phi_eq = c.effective_stress > 0.0 ? p.critical_solid_fraction - p.dilatancy_k2 * p.fluid_viscosity * c.shear_rate / c.effective_stress
                                         : (K > 0.0 ? -INFINITY : p.critical_solid_fraction);
-    const double angle = std::clamp(p.basal_friction_angle + std::atan(c.tan_psi), 0.0, 89.0 * M_PI / 180.0);
-    c.friction = std::tan(angle);
+    // mu_s = tan(delta + psi) with delta + psi clamped to [0, 89 deg]:
+    // (tan delta + tan psi) / (1 - tan delta tan psi) inside, as atan and tan would give
+    if (c.tan_psi <= -tan_delta)
+      c.friction = 0.0;
+    else if (c.tan_psi >= tan_limit)
+      c.friction = tan_max;
+    else
+      c.friction = (tan_delta + c.tan_psi) / (1.0 - tan_delta * c.tan_psi);
     return c;
   }
 
@@ -147,7 +164,8 @@ struct MixtureModel {
     }
     const double h = depth(U);
     const double phi = std::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0);
-    const double u = U[MU] / m, v = U[MV] / m, speed = std::sqrt(u * u + v * v);
+    const double inverse_m = 1.0 / m;
+    const double u = U[MU] * inverse_m, v = U[MV] * inverse_m, speed = std::sqrt(u * u + v * v);
     const MixtureClosure c = closure(h, speed, phi, s.cos_zeta);
     // dilatancy: d m_s/dt = -(rho_s rho_f~ / rho) 3 |u| tan psi
     if (param.dilatancy_k1 != 0.0 && speed > 0.0) {
@@ -189,7 +207,7 @@ struct MixtureModel {
   // phi from the mixture mass m and the solid mass m_s: phi = m_s / (rho_s~ h).
   double solid_fraction(double m, double ms) const {
     const double fluid = std::max(0.0, m - ms);
-    const double h = ms / param.solid_density + (param.fluid_density > 0.0 ? fluid / param.fluid_density : 0.0);
+    const double h = ms * inverse_solid_density + fluid * inverse_fluid_density;
     return h > 0.0 ? ms / (param.solid_density * h) : 0.0;
   }
 };
