@@ -1,6 +1,7 @@
 // The mixture model's physics: the coupled closure, pore pressure from dilatancy, limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -120,4 +121,25 @@ TEST(MixtureModel, DilatancyRelaxesTowardsEquilibriumWithinBounds) {
     const auto cl = model.closure(model.depth(U), 4.0, phi, s.cos_zeta);
     EXPECT_NEAR(phi, cl.phi_eq, 1e-3) << phi0;  // at equilibrium tan psi = 0
   }
+}
+
+TEST(MixtureClosure, FrictionIsTanOfDeltaPlusPsiClampedToZeroAnd89Degrees) {
+  // mu_s = tan(clamp(delta + atan(tan psi), 0, 89 deg)), by the addition formula in the model
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> depth(1e-3, 1.0), speed(0.0, 20.0), phi(0.05, 0.95), lk(-12, -4), kk(0, 50);
+  int low = 0, high = 0;
+  for (double delta_deg : {0.0, 10.0, 24.0, 40.7, 80.0, 88.5}) {
+    for (int i = 0; i < 5000; ++i) {
+      auto p = table1(kk(rng), kk(rng) / 5);
+      p.basal_friction_angle = delta_deg * M_PI / 180;
+      p.permeability = std::pow(10.0, lk(rng));
+      const MixtureModel model(p);
+      const MixtureClosure cl = model.closure(depth(rng), speed(rng), phi(rng), 0.8);
+      const double angle = std::clamp(p.basal_friction_angle + std::atan(cl.tan_psi), 0.0, 89.0 * M_PI / 180);
+      low += angle == 0.0, high += angle == 89.0 * M_PI / 180;
+      ASSERT_NEAR(cl.friction, std::tan(angle), 1e-12 * std::max(1.0, std::tan(angle))) << delta_deg << " " << cl.tan_psi;
+    }
+  }
+  EXPECT_GT(low, 0);   // both clamps were reached
+  EXPECT_GT(high, 0);
 }
