@@ -87,17 +87,8 @@ inline void minmod_gradient(const PlaneStencil& st, const double* df, const doub
   clip_gradient<NPTS>(df, px, py, gx, gy);
 }
 
-template <int NPTS, bool CLIP>
-inline void least_squares_gradient(const LeastSquaresStencil& st, const double* df, const double* px, const double* py,
-                                   double& gx, double& gy) {
-  gx = st.wx[0] * df[0] + st.wx[1] * df[1] + st.wx[2] * df[2];
-  gy = st.wy[0] * df[0] + st.wy[1] * df[1] + st.wy[2] * df[2];
-  if constexpr (CLIP) clip_gradient<NPTS>(df, px, py, gx, gy);
-}
-
 // Four values at once (lanes: the surface and the other primitives; unused lanes zero), with the
-// same arithmetic lane by lane as least_squares_gradient and clip_gradient: one vector division
-// for all of them.
+// arithmetic of clip_gradient lane by lane: one vector division for all of them.
 using Lanes = double __attribute__((vector_size(32)));
 
 template <int NPTS, bool CLIP>

@@ -147,7 +147,8 @@ class Solver {
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
   std::vector<int> boundary_edges_;
   // the active set (SPEC §4), built once per step: the cells within one neighbour per stage of a
-  // cell with material, and their edges, in mesh order; the marks say who is in
+  // cell with material, and the edges beside the cells one ring further in, in mesh order; the
+  // marks say who is in
   std::vector<int> active_cells_, active_edges_;
   std::vector<unsigned char> cell_mark_, edge_mark_, ring_, ring2_;  // ring_, ring2_: inner rings
   long last_active_ = 0;
