@@ -119,7 +119,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
       f.signed_len[i] = sign * len;
       g.lnx[i] = len * onx * f.inv_area;
       g.lny[i] = len * ony * f.inv_area;
-      g.slot[i] = static_cast<int>((static_cast<std::size_t>(e) * 2 + g.side[i]) * ngp_ * NP);
+      g.slot[i] = static_cast<int>((static_cast<std::size_t>(e) * 2 + g.side[i]) * ngp_ * NQ);
       const int nb = mesh_.cell_neighbors[c][i];
       f.nb[i] = nb;
       if (nb >= 0) {
@@ -137,7 +137,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
     else
       least_squares_[c] = make_least_squares(dx, dy);
   }
-  pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * ngp_ * NP, 0.0);
+  pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * ngp_ * NQ, 0.0);
   bed_source_.assign(2 * static_cast<std::size_t>(n), 0.0);
   flux_.assign(static_cast<std::size_t>(mesh_.n_edges) * NC, 0.0);
   drain_.assign(n, 1.0);
@@ -275,6 +275,7 @@ template <class Model>
   } else {
     out[NP] = mesh_.cell_bed[c] + depth;
   }
+  if constexpr (has_fraction) out[NP + 1] = Uc[0] > 0.0 ? Uc[Model::fraction_component] / Uc[0] : 0.0;
 }
 
 template <class Model>
@@ -481,7 +482,8 @@ void Solver<Model>::reconstruct_cells() {
           }
           pressure_sum += gauss_weight[g] * model_.pressure(Q, gp_cos_[e * NGP + g]);
         }
-        for (int v = 0; v < NP; ++v) out[g * NP + v] = Q[v];
+        for (int v = 0; v < NP; ++v) out[g * NQ + v] = Q[v];
+        if constexpr (has_fraction) out[g * NQ + NP] = self[NP + 1];
       }
       sbx += pressure_sum * geo.lnx[i];
       sby += pressure_sum * geo.lny[i];
@@ -497,7 +499,7 @@ void Solver<Model>::reconstruct_cells() {
 }
 
 template <class Model>
-double Solver<Model>::compute_fluxes(const double* U) {
+double Solver<Model>::compute_fluxes() {
   const int ngp = ngp_;
   double dt = INFINITY;
   const int na = static_cast<int>(active_edges_.size());
@@ -509,9 +511,9 @@ double Solver<Model>::compute_fluxes(const double* U) {
     double H[NC] = {};
     double speed = 0.0;
     for (int g = 0; g < ngp; ++g) {
-      const double* PL = &pts_[((static_cast<std::size_t>(e) * 2) * ngp + g) * NP];
+      const double* PL = &pts_[((static_cast<std::size_t>(e) * 2) * ngp + g) * NQ];
       double G[NP];
-      const double* PR = &pts_[((static_cast<std::size_t>(e) * 2 + 1) * ngp + g) * NP];
+      const double* PR = &pts_[((static_cast<std::size_t>(e) * 2 + 1) * ngp + g) * NQ];
       if (boundary) {
         ghost(PL, e, G);
         PR = G;
@@ -524,15 +526,17 @@ double Solver<Model>::compute_fluxes(const double* U) {
       // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor cell's
       // value (Larrouturou 1991): Y stays within its neighbours' range, so 0 <= Y <= 1 exactly
       constexpr int f = Model::fraction_component;
-      int donor = H[0] >= 0.0 ? mesh_.edge_cells[e][0] : mesh_.edge_cells[e][1];
-      // through a wall, outflow or fixed-depth boundary the ghost carries the inside cell's fraction
-      const BoundaryKind kind = donor < 0 ? conditions_[mesh_.edge_boundary[e]].kind : BoundaryKind::wall;
-      if (donor < 0 && kind != BoundaryKind::inflow && kind != BoundaryKind::discharge) donor = mesh_.edge_cells[e][0];
+      // the donor's Y from its side's record; through a wall, outflow or fixed-depth boundary the
+      // ghost carries the inside cell's fraction, through an inflow or a discharge the prescribed one
+      const double* left = &pts_[static_cast<std::size_t>(e) * 2 * ngp * NQ];
+      const double* right = left + static_cast<std::size_t>(ngp) * NQ;
+      const BoundaryKind kind = boundary ? conditions_[mesh_.edge_boundary[e]].kind : BoundaryKind::wall;
       double Y;
-      if (donor >= 0) {
-        const double m = U[donor];
-        Y = m > 0.0 ? U[static_cast<std::size_t>(f) * mesh_.n_cells + donor] / m : 0.0;
-      } else {  // inflow through the boundary: the prescribed state's fraction
+      if (H[0] >= 0.0 || (boundary && kind != BoundaryKind::inflow && kind != BoundaryKind::discharge)) {
+        Y = left[NP];
+      } else if (!boundary) {
+        Y = right[NP];
+      } else {
         double Ug[NC];
         model_.conserved(conditions_[mesh_.edge_boundary[e]].inflow.data(), Ug);
         Y = Ug[0] > 0.0 ? Ug[f] / Ug[0] : 0.0;
@@ -723,7 +727,7 @@ double Solver<Model>::step(double dt_max) {
     }
     { PhaseClock clock(times.seconds[1]); reconstruct(); }
     double dt_cfl;
-    { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(U_.data()); }
+    { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(); }
     if (stage == 0) {
       dt = std::min(dt_cfl, dt_max);
       if (!(dt > 0.0) || !std::isfinite(dt)) {

@@ -94,7 +94,7 @@ class Solver {
   void reconstruct();
   template <int NGP, bool SECOND, Limiter LIMITER>
   void reconstruct_cells();
-  double compute_fluxes(const double* U);
+  double compute_fluxes();
   void compute_drain_factors(const double* U, double dt);
   // returns the area integral of the implicit change of the transported fraction
   double update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
@@ -135,13 +135,17 @@ class Solver {
   std::vector<double> edge_cfl_radius_;       // per edge: cfl * the smaller inradius of its cells
   std::vector<std::array<double, 3>> sorted_bed_;  // per cell: vertex beds sorted
   std::vector<double> U_, U0_;                // conserved states
-  // per cell, cell by cell: the primitives and (last) the surface used for gradients. Two
+  // per cell, cell by cell: the primitives, the surface used for gradients, [Y]. Two
   // buffers: a stage reads cell_ (its start) while its update writes the next stage's into
   // next_; then they swap.
-  static constexpr int NS = NP + 1;
+  // a transported mass fraction (the mixture's): its cell value Y = U[f] / U[0] travels with the
+  // primitives, last, so the flux finds the donor's beside the reconstructed states
+  static constexpr bool has_fraction = Model::fraction_component >= 0;
+  static constexpr int NS = NP + 1 + has_fraction;  // primitives, surface, [Y]
+  static constexpr int NQ = NP + has_fraction;      // an edge point's record: primitives, [Y]
   std::vector<double> cell_, next_;
   bool primitives_current_ = false;          // cell_ holds the primitives of U_
-  std::vector<double> pts_;                   // reconstructed primitives at edge points: ((e*2+side)*ngp+g)*NP+v
+  std::vector<double> pts_;                   // reconstructed primitives at edge points: ((e*2+side)*ngp+g)*NQ+v
   std::vector<double> bed_source_;            // per cell: x, y (well-balanced -weight grad b)
   std::vector<double> flux_;                  // per edge: NC components (per unit length)
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
