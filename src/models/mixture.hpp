@@ -57,6 +57,7 @@ struct MixtureModel {
   // tan(delta), tan(89 deg - delta), tan(89 deg): mu_s = tan(delta + psi) by the addition formula
   double tan_delta = 0.0, tan_limit = 0.0, tan_max = 0.0;
   double inverse_solid_density = 0.0, inverse_fluid_density = 0.0;  // 1 / rho~ (0 for a zero density)
+  double viscosity_over_twice_permeability = 0.0;                     // mu_f / (2 k)
 
   MixtureModel() : MixtureModel(Parameters{}) {}
   explicit MixtureModel(Parameters p)
@@ -65,7 +66,8 @@ struct MixtureModel {
         tan_limit(std::tan(max_friction_angle - p.basal_friction_angle)),
         tan_max(std::tan(max_friction_angle)),
         inverse_solid_density(p.solid_density > 0.0 ? 1.0 / p.solid_density : 0.0),
-        inverse_fluid_density(p.fluid_density > 0.0 ? 1.0 / p.fluid_density : 0.0) {}
+        inverse_fluid_density(p.fluid_density > 0.0 ? 1.0 / p.fluid_density : 0.0),
+        viscosity_over_twice_permeability(p.fluid_viscosity / (2.0 * p.permeability)) {}
   static constexpr double max_friction_angle = 89.0 * M_PI / 180.0;
 
   double density(double phi) const { return param.solid_density * phi + param.fluid_density * (1.0 - phi); }
@@ -122,7 +124,7 @@ struct MixtureModel {
     const double g_c = p.gravity * cos_zeta;
     c.shear_rate = 3.0 * speed / h;
     const double A = (rho - p.fluid_density) * g_c * h;
-    const double E = p.fluid_viscosity * h * h * c.shear_rate / (2.0 * p.permeability);
+    const double E = viscosity_over_twice_permeability * h * h * c.shear_rate;  // mu_f h² gdot / (2 k)
     const double D = p.dilatancy_k1 * (phi - p.critical_solid_fraction);
     const double K = p.dilatancy_k1 * p.dilatancy_k2 * p.fluid_viscosity * c.shear_rate;
     // T = tan psi: E T² + (A - D E) T - (D A + K) = 0, root with sigma_e = A + E T >= 0; the
@@ -181,7 +183,7 @@ struct MixtureModel {
       U[MS] = ms;
     }
     // drag, implicit: q = q* / (1 + tau k_fb (1 - phi) / m)
-    const double drag = 1.0 / (1.0 + tau * param.drag_coefficient * (1.0 - phi) / m);
+    const double drag = 1.0 / (1.0 + tau * param.drag_coefficient * (1.0 - phi) * inverse_m);
     U[MU] *= drag;
     U[MV] *= drag;
     // Coulomb friction
