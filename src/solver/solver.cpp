@@ -479,6 +479,13 @@ void Solver<Model>::reconstruct_cells() {
           for (int v = 1; v < NP; ++v) Q[v] = P[v] + grad[v][0] * px[i * NGP + g] + grad[v][1] * py[i * NGP + g];
           if (!(Q[0] > 0.0)) {
             for (int v = 0; v < NP; ++v) Q[v] = 0.0;
+          } else if (const double h2 = Q[0] * Q[0]; h2 * h2 < eps4_) {
+            // desingularised at the point as in the cell (Kurganov & Petrova 2007, eq. 2.17, for
+            // the reconstructed q = h u): a film thinner than the desingularisation depth carries
+            // u sqrt(2) h² / sqrt(h^4 + eps^4), so a nanometre film does not set the time step
+            const double factor = std::sqrt(2.0) * h2 / std::sqrt(h2 * h2 + eps4_);
+            Q[1] *= factor;  // the primitives' velocity (u, v)
+            Q[2] *= factor;
           }
           pressure_sum += gauss_weight[g] * model_.pressure(Q, gp_cos_[e * NGP + g]);
         }
