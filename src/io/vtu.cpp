@@ -33,7 +33,7 @@ struct VtuWriter::Grid {
 };
 
 VtuWriter::VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical)
-    : grid_(new Grid), n_cells_(mesh.n_cells) {
+    : grid_(std::make_unique<Grid>()), n_cells_(mesh.n_cells) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   const int nn = static_cast<int>(mesh.node_x.size());
@@ -60,7 +60,7 @@ VtuWriter::VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical)
   grid->GetPointData()->AddArray(bed);
 }
 
-VtuWriter::~VtuWriter() { delete grid_; }
+VtuWriter::~VtuWriter() = default;  // here, where Grid is complete
 
 void VtuWriter::write(const std::string& path, const std::vector<CellField>& fields) const {
   vtkUnstructuredGrid* grid = grid_->grid;

@@ -2,6 +2,7 @@
 // VTK's XML writer, and a .pvd collection that always lists only complete files. Every file is
 // written to a temporary name and renamed.
 #pragma once
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,13 +25,11 @@ class VtuWriter {
  public:
   VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical);
   ~VtuWriter();
-  VtuWriter(const VtuWriter&) = delete;
-  VtuWriter& operator=(const VtuWriter&) = delete;
   void write(const std::string& path, const std::vector<CellField>& fields) const;
 
  private:
   struct Grid;
-  Grid* grid_;
+  std::unique_ptr<Grid> grid_;
   int n_cells_;
 };
 

@@ -51,29 +51,12 @@ inline PlaneStencil make_planes(const double* dx, const double* dy) {
   return st;
 }
 
-// Clips (gx, gy) so the values at the NPTS evaluation points (offsets px, py from the centroid)
-// stay within [min, max] of the cell and its neighbours (df: neighbour minus cell values).
-template <int NPTS>
-inline void clip_gradient(const double* df, const double* px, const double* py, double& gx, double& gy) {
-  if (gx == 0.0 && gy == 0.0) return;
-  const double fmax = std::max(std::max(0.0, df[0]), std::max(df[1], df[2]));
-  const double fmin = std::min(std::min(0.0, df[0]), std::min(df[1], df[2]));
-  double dmax = 0.0, dmin = 0.0;
-  for (int m = 0; m < NPTS; ++m) {
-    const double d = gx * px[m] + gy * py[m];
-    dmax = std::max(dmax, d);
-    dmin = std::min(dmin, d);
-  }
-  double phi = 1.0;
-  if (dmax > fmax) phi = fmax / dmax;
-  if (dmin < fmin) phi = std::min(phi, fmin / dmin);
-  gx *= phi;
-  gy *= phi;
-}
+// Four values at once (lanes: the surface and the other primitives; unused lanes zero).
+using Lanes = double __attribute__((vector_size(32)));
 
-template <int NPTS>
-inline void minmod_gradient(const PlaneStencil& st, const double* df, const double* px, const double* py, double& gx,
-                            double& gy) {
+// The minmod plane of one value (df[k]: neighbour minus cell value): of the planes through the
+// cell and neighbours k, k+1, the one of smallest gradient (unclipped).
+inline void minmod_gradient(const PlaneStencil& st, const double* df, double& gx, double& gy) {
   gx = gy = 0.0;
   double best = INFINITY;
   for (int k = 0; k < 3; ++k) {
@@ -84,35 +67,34 @@ inline void minmod_gradient(const PlaneStencil& st, const double* df, const doub
     const double norm = cx * cx + cy * cy;
     if (norm < best) best = norm, gx = cx, gy = cy;
   }
-  clip_gradient<NPTS>(df, px, py, gx, gy);
 }
 
-// Four values at once (lanes: the surface and the other primitives; unused lanes zero), with the
-// arithmetic of clip_gradient lane by lane: one vector division for all of them.
-using Lanes = double __attribute__((vector_size(32)));
-
-template <int NPTS, bool CLIP>
-inline void least_squares_gradients(const LeastSquaresStencil& st, const Lanes* df, const double* px, const double* py,
-                                    Lanes& gx, Lanes& gy) {
+// The least-squares gradients of all lanes (unclipped).
+inline void least_squares_gradients(const LeastSquaresStencil& st, const Lanes* df, Lanes& gx, Lanes& gy) {
   gx = st.wx[0] * df[0] + st.wx[1] * df[1] + st.wx[2] * df[2];
   gy = st.wy[0] * df[0] + st.wy[1] * df[1] + st.wy[2] * df[2];
-  if constexpr (CLIP) {
-    const Lanes zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
-    auto max = [](Lanes a, Lanes b) -> Lanes { return a < b ? b : a; };  // std::max, lane by lane
-    auto min = [](Lanes a, Lanes b) -> Lanes { return b < a ? b : a; };  // std::min
-    const Lanes fmax = max(max(zero, df[0]), max(df[1], df[2]));
-    const Lanes fmin = min(min(zero, df[0]), min(df[1], df[2]));
-    Lanes dmax = zero, dmin = zero;
-    for (int m = 0; m < NPTS; ++m) {
-      const Lanes d = gx * px[m] + gy * py[m];
-      dmax = max(dmax, d);
-      dmin = min(dmin, d);
-    }
-    Lanes phi = dmax > fmax ? fmax / dmax : one;
-    phi = dmin < fmin ? min(phi, fmin / dmin) : phi;
-    gx *= phi;
-    gy *= phi;
+}
+
+// Clips each lane's (gx, gy) so its values at the NPTS evaluation points (offsets px, py from
+// the centroid) stay within [min, max] of the cell and its neighbours (df[k]: neighbour minus
+// cell values): one vector division for all lanes.
+template <int NPTS>
+inline void clip_gradients(const Lanes* df, const double* px, const double* py, Lanes& gx, Lanes& gy) {
+  const Lanes zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+  auto max = [](Lanes a, Lanes b) -> Lanes { return a < b ? b : a; };  // std::max, lane by lane
+  auto min = [](Lanes a, Lanes b) -> Lanes { return b < a ? b : a; };  // std::min
+  const Lanes fmax = max(max(zero, df[0]), max(df[1], df[2]));
+  const Lanes fmin = min(min(zero, df[0]), min(df[1], df[2]));
+  Lanes dmax = zero, dmin = zero;
+  for (int m = 0; m < NPTS; ++m) {
+    const Lanes d = gx * px[m] + gy * py[m];
+    dmax = max(dmax, d);
+    dmin = min(dmin, d);
   }
+  Lanes phi = dmax > fmax ? fmax / dmax : one;
+  phi = dmin < fmin ? min(phi, fmin / dmin) : phi;
+  gx *= phi;
+  gy *= phi;
 }
 
 }  // namespace granfv

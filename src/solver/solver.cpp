@@ -417,19 +417,18 @@ void Solver<Model>::reconstruct_cells() {
             for (int v = 1; v < NP; ++v) d[m][v] = G[v] - P[v];
           }
         }
+        Lanes gx, gy;
         if constexpr (LIMITER == Limiter::minmod) {
           for (int v = 0; v < NP; ++v) {
             const double df[3] = {d[0][v], d[1][v], d[2][v]};
-            double& gx = v == 0 ? g0x : grad[v][0];
-            double& gy = v == 0 ? g0y : grad[v][1];
-            minmod_gradient<NPTS>(planes_[c], df, px, py, gx, gy);
+            minmod_gradient(planes_[c], df, gx[v], gy[v]);
           }
         } else {
-          Lanes gx, gy;
-          least_squares_gradients<NPTS, LIMITER == Limiter::barth_jespersen>(least_squares_[c], d, px, py, gx, gy);
-          g0x = gx[0], g0y = gy[0];
-          for (int v = 1; v < NP; ++v) grad[v][0] = gx[v], grad[v][1] = gy[v];
+          least_squares_gradients(least_squares_[c], d, gx, gy);
         }
+        if constexpr (LIMITER != Limiter::none) clip_gradients<NPTS>(d, px, py, gx, gy);
+        g0x = gx[0], g0y = gy[0];
+        for (int v = 1; v < NP; ++v) grad[v][0] = gx[v], grad[v][1] = gy[v];
       }
       // depths at the vertices; where the surface would fall below the bed, move the plane so the
       // vertex depths stay >= 0 with the same mean (positivity, Bryson et al. 2011 sect. 2.2)
@@ -584,14 +583,15 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
     return P[0] > 0.0 ? std::sqrt(P[1] * P[1] + P[2] * P[2]) + 2.0 * model_.celerity(P, slope_[k].cos_zeta) : 0.0;
   };
   const double* self = &cell_[static_cast<std::size_t>(c) * NS];
+  const CellFaces& faces = faces_[c];
   double limit = bound(self, c);
   for (int k = 0; k < 3; ++k) {
-    const int nb = mesh_.cell_neighbors[c][k];
+    const int nb = faces.nb[k];
     if (nb >= 0) {
       limit = std::max(limit, bound(&cell_[static_cast<std::size_t>(nb) * NS], nb));
     } else {
       double G[NP];
-      ghost(self, faces_[c].edge[k], G);
+      ghost(self, faces.edge[k], G);
       limit = std::max(limit, bound(G, c));
     }
   }
