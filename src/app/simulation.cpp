@@ -129,44 +129,45 @@ class FieldRecorder {
     speed_max_ = std::move(speed_max);
   }
 
-  std::vector<CellField> fields() const {
+  // The output fields of the current state, in buffers kept from one output to the next (fresh
+  // memory costs a page fault per 4 KiB here, more than filling it).
+  const std::vector<CellField>& fields() const {
     const int n = s_.n_cells();
     const Mesh& m = s_.mesh();
-    auto field = [n](const char* name, int components) {
-      return CellField{name, components, std::vector<double>(static_cast<std::size_t>(components) * n)};
-    };
-    CellField h = field("h", 1), vel = field("velocity", 3), speed = field("speed", 1), bed{"bed", 1, m.cell_bed},
-              surface = field("surface", 1), rest = field("at_rest", 1);
+    if (fields_.empty()) {
+      for (const auto& [name, components] : std::initializer_list<std::pair<const char*, int>>{
+               {"h", 1}, {"velocity", 3}, {"speed", 1}, {"bed", 1}, {"surface", 1}, {"at_rest", 1}, {"h_max", 1}, {"speed_max", 1}})
+        fields_.push_back(CellField{name, components, std::vector<double>(static_cast<std::size_t>(components) * n)});
+      for (int k = 0; k < Model::n_outputs; ++k)
+        fields_.push_back(CellField{Model::output_names[k], 1, std::vector<double>(n)});
+      fields_[3].values = m.cell_bed;
+    }
+    double *h = fields_[0].values.data(), *vel = fields_[1].values.data(), *speed = fields_[2].values.data(),
+           *surface = fields_[4].values.data(), *rest = fields_[5].values.data();
 #pragma omp parallel for schedule(static)
     for (int c = 0; c < n; ++c) {
       double P[Model::n_prim];
       s_.primitive(c, P);
       const double sp = speed_of(P);
-      h.values[c] = P[0];
-      double* u = &vel.values[3 * static_cast<std::size_t>(c)];
+      h[c] = P[0];
+      double* u = vel + 3 * static_cast<std::size_t>(c);
       if (scene_.physical_frame) {  // u e_downslope + v e_y
         u[0] = P[1] * downslope_[2 * c], u[1] = P[2], u[2] = P[1] * downslope_[2 * c + 1];
       } else {
         u[0] = P[1], u[1] = P[2], u[2] = 0.0;
       }
-      speed.values[c] = sp;
-      surface.values[c] = m.cell_bed[c] + P[0];
-      rest.values[c] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
-    }
-    std::vector<CellField> out;
-    for (CellField* f : {&h, &vel, &speed, &bed, &surface, &rest}) out.push_back(std::move(*f));
-    out.push_back(CellField{"h_max", 1, h_max_});
-    out.push_back(CellField{"speed_max", 1, speed_max_});
-    for (int k = 0; k < Model::n_outputs; ++k) out.push_back(CellField{Model::output_names[k], 1, {}});
-    if constexpr (Model::n_outputs > 0) {
-      for (int c = 0; c < n; ++c) {
-        double P[Model::n_prim], o[Model::n_outputs];
-        s_.primitive(c, P);
+      speed[c] = sp;
+      surface[c] = m.cell_bed[c] + P[0];
+      rest[c] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
+      if constexpr (Model::n_outputs > 0) {
+        double o[Model::n_outputs];
         s_.model().outputs(P, s_.slope(c), o);
-        for (int k = 0; k < Model::n_outputs; ++k) out[8 + k].values.push_back(o[k]);
+        for (int k = 0; k < Model::n_outputs; ++k) fields_[8 + k].values[c] = o[k];
       }
     }
-    return out;
+    std::copy(h_max_.begin(), h_max_.end(), fields_[6].values.begin());
+    std::copy(speed_max_.begin(), speed_max_.end(), fields_[7].values.begin());
+    return fields_;
   }
 
  private:
@@ -174,6 +175,7 @@ class FieldRecorder {
   const Scene& scene_;
   std::vector<double> h_max_, speed_max_;
   std::vector<double> downslope_;
+  mutable std::vector<CellField> fields_;  // fields(): h, velocity, speed, bed, surface, at_rest, h_max, speed_max, the model's
 };
 
 std::vector<double> output_schedule(const Scene& sc) {
@@ -466,7 +468,7 @@ class Run {
   }
 
   void write_checkpoint_file(std::size_t next) {
-    Checkpoint ck;
+    Checkpoint& ck = checkpoint_;  // kept: its arrays are refilled, not allocated, each time
     ck.scene_hash = hash_;
     ck.n_cells = mesh_.n_cells;
     ck.n_cons = Model::n_cons;
@@ -477,8 +479,8 @@ class Run {
     ck.next_output = static_cast<std::int64_t>(next);
     ck.outputs_written = sum_.outputs_written;
     ck.state.assign(solver_.cons(0), solver_.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh_.n_cells);
-    ck.h_max = recorder_.h_max();
-    ck.speed_max = recorder_.speed_max();
+    ck.h_max.assign(recorder_.h_max().begin(), recorder_.h_max().end());
+    ck.speed_max.assign(recorder_.speed_max().begin(), recorder_.speed_max().end());
     ck.pvd = pvd_->entries();
     sum_.checkpoint = base_ + ".ckpt";
     write_checkpoint(sum_.checkpoint, ck);
@@ -519,6 +521,7 @@ class Run {
   Solver<Model> solver_;
   FieldRecorder<Model> recorder_;
   VtuWriter vtu_;
+  Checkpoint checkpoint_;
   std::vector<double> schedule_;
   std::uint64_t hash_;
   std::vector<int> probe_cells_;

@@ -20,19 +20,25 @@ namespace {
 
 constexpr char magic[8] = {'G', 'R', 'A', 'N', 'F', 'V', 'C', '1'};
 
+// Streams to the file and sums what it wrote (no copy of the state in memory).
 class Writer {
  public:
+  explicit Writer(std::ofstream& f) : f_(f) {}
   template <class T>
   void put(const T& v) { raw(&v, sizeof v); }
   void raw(const void* p, std::size_t n) {
-    const auto* c = static_cast<const char*>(p);
-    buf.insert(buf.end(), c, c + n);
+    sum_.bytes(p, n);
+    f_.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
   }
   void doubles(const std::vector<double>& v) {
     put(static_cast<std::uint64_t>(v.size()));
     raw(v.data(), v.size() * sizeof(double));
   }
-  std::vector<char> buf;
+  std::uint64_t sum() const { return sum_.value(); }
+
+ private:
+  std::ofstream& f_;
+  Hasher sum_;
 };
 
 class Reader {
@@ -66,25 +72,23 @@ class Reader {
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Checkpoint& ck) {
-  Writer w;
-  w.raw(magic, sizeof magic);
-  w.put(ck.scene_hash), w.put(ck.n_cells), w.put(ck.n_cons);
-  w.put(ck.time), w.put(ck.boundary_outflow), w.put(ck.steps), w.put(ck.cell_steps);
-  w.put(ck.next_output), w.put(ck.outputs_written);
-  w.doubles(ck.state), w.doubles(ck.h_max), w.doubles(ck.speed_max);
-  w.put(static_cast<std::uint64_t>(ck.pvd.size()));
-  for (const auto& [t, f] : ck.pvd) {
-    w.put(t);
-    w.put(static_cast<std::uint64_t>(f.size()));
-    w.raw(f.data(), f.size());
-  }
-  Hasher sum;
-  sum.bytes(w.buf.data(), w.buf.size());
-  w.put(sum.value());
   const std::string tmp = path + ".part";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size()));
+    Writer w(f);
+    w.raw(magic, sizeof magic);
+    w.put(ck.scene_hash), w.put(ck.n_cells), w.put(ck.n_cons);
+    w.put(ck.time), w.put(ck.boundary_outflow), w.put(ck.steps), w.put(ck.cell_steps);
+    w.put(ck.next_output), w.put(ck.outputs_written);
+    w.doubles(ck.state), w.doubles(ck.h_max), w.doubles(ck.speed_max);
+    w.put(static_cast<std::uint64_t>(ck.pvd.size()));
+    for (const auto& [t, name] : ck.pvd) {
+      w.put(t);
+      w.put(static_cast<std::uint64_t>(name.size()));
+      w.raw(name.data(), name.size());
+    }
+    const std::uint64_t sum = w.sum();
+    f.write(reinterpret_cast<const char*>(&sum), sizeof sum);
     if (!f) throw std::runtime_error("cannot write the checkpoint " + tmp);
   }
   std::filesystem::rename(tmp, path);

@@ -143,21 +143,67 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   drain_.assign(n, 1.0);
   for (int e = 0; e < mesh_.n_edges; ++e)
     if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
-  cell_mark_.assign(n, 0);
-  ring_.assign(n, 0);
-  ring2_.assign(n, 0);
+  // the marks have one more entry, n, always zero: the neighbour across a boundary edge
+  cell_mark_.assign(n + 1, 0);
+  ring_.assign(n + 1, 0);
+  ring2_.assign(n + 1, 0);
+  ring_neighbours_.resize(n);
+  for (int c = 0; c < n; ++c)
+    for (int i = 0; i < 3; ++i) ring_neighbours_[c][i] = mesh_.cell_neighbors[c][i] >= 0 ? mesh_.cell_neighbors[c][i] : n;
   edge_mark_.assign(mesh_.n_edges, 0);
+  // the blocks of the active set's build, and which blocks the cells within one neighbour per
+  // stage of each block's cells lie in
+  n_blocks_ = (n + block_cells - 1) / block_cells;
+  block_reach_start_.assign(1, 0);
+  {
+    std::vector<int> seen(n, -1), frontier, further, near;
+    for (int b = 0; b < n_blocks_; ++b) {
+      frontier.clear();
+      near.assign(1, b);
+      for (int c = b * block_cells; c < std::min(n, (b + 1) * block_cells); ++c) seen[c] = b, frontier.push_back(c);
+      for (int r = 0; r < stages(); ++r) {
+        further.clear();
+        for (int c : frontier)
+          for (int nb : mesh_.cell_neighbors[c])
+            if (nb >= 0 && seen[nb] != b) seen[nb] = b, further.push_back(nb), near.push_back(nb / block_cells);
+        frontier.swap(further);
+      }
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+      block_reach_.insert(block_reach_.end(), near.begin(), near.end());
+      block_reach_start_.push_back(static_cast<int>(block_reach_.size()));
+    }
+  }
+  block_edges_start_.assign(n_blocks_ + 1, 0);
+  for (int e = 0; e < mesh_.n_edges; ++e) ++block_edges_start_[mesh_.edge_cells[e][0] / block_cells + 1];
+  for (int b = 0; b < n_blocks_; ++b) block_edges_start_[b + 1] += block_edges_start_[b];
+  block_edges_.resize(mesh_.n_edges);
+  {
+    std::vector<int> fill(block_edges_start_.begin(), block_edges_start_.end() - 1);
+    for (int e = 0; e < mesh_.n_edges; ++e) block_edges_[fill[mesh_.edge_cells[e][0] / block_cells]++] = e;
+  }
+  // material comes in through an inflow boundary with depth and through a fixed depth > 0 (its
+  // ghost): the cells beside them count as holding material, so a dry chute fills
+  for (int e : boundary_edges_) {
+    const BoundaryCondition& bc = conditions_[mesh_.edge_boundary[e]];
+    if ((bc.kind == BoundaryKind::inflow && bc.inflow[0] > 0.0) || (bc.kind == BoundaryKind::fixed_depth && bc.depth > 0.0))
+      source_cells_.push_back(mesh_.edge_cells[e][0]);
+  }
+  std::sort(source_cells_.begin(), source_cells_.end());
+  source_cells_.erase(std::unique(source_cells_.begin(), source_cells_.end()), source_cells_.end());
+  block_material_.assign(n_blocks_, 0);
+  block_candidate_.assign(n_blocks_, 0);
 }
 
 template <class Model>
-void Solver<Model>::build_active_set(const double* U, int rings) {
+void Solver<Model>::build_active_set(const double* U, bool from_outside) {
   // Once per step, for all its stages: the cells within `rings` neighbours of a cell with
   // material (one stage moves material at most into a neighbour, so every cell that holds some at
   // a stage's start, and its neighbours, are in), and the edges with a cell within rings - 1 of
   // one on either side (so the edges of every cell holding material at a stage's start). Every
   // other cell is dry with dry neighbours at every stage: its update is exactly zero and its edges
   // carry no flux, so skipping them changes no bit of the result.
-  const int n = mesh_.n_cells, ne = mesh_.n_edges;
+  const int n = mesh_.n_cells, ne = mesh_.n_edges, rings = stages();
   if (!options_.active_set) {
     if (static_cast<int>(active_cells_.size()) != n) {
       active_cells_.resize(n);
@@ -168,24 +214,67 @@ void Solver<Model>::build_active_set(const double* U, int rings) {
     }
     return;
   }
-  // ring r (cells within r neighbours of material) by gathers from ring r - 1: every mark is
-  // written by one thread
+  auto cells_of = [&](int b) { return std::pair{b * block_cells, std::min(n, (b + 1) * block_cells)}; };
+  // 1. the blocks holding material: only the last candidates can (no update wrote a cell outside
+  // them), unless the state was set from outside
+  scan_.clear();
+  if (from_outside)
+    for (int b = 0; b < n_blocks_; ++b) scan_.push_back(b);
+  else
+    scan_ = candidates_;
+  const int ns = static_cast<int>(scan_.size());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < ns; ++k) {
+    const auto [first, last] = cells_of(scan_[k]);
+    bool any = false;
+    for (int c = first; c < last; ++c) any |= U[c] > 0.0;
+    block_material_[scan_[k]] = any;
+  }
+  // 2. the candidates: the blocks that cells within `rings` neighbours of a block with material
+  // lie in
+  for (int b : candidates_) block_candidate_[b] = 0;
+  next_candidates_.clear();
+  auto add_reach = [&](int b) {
+    for (int j = block_reach_start_[b]; j < block_reach_start_[b + 1]; ++j)
+      if (const int near = block_reach_[j]; !block_candidate_[near]) block_candidate_[near] = 1, next_candidates_.push_back(near);
+  };
+  for (int b : scan_)
+    if (block_material_[b]) add_reach(b), block_material_[b] = 0;
+  for (int c : source_cells_) add_reach(c / block_cells);
+  std::sort(next_candidates_.begin(), next_candidates_.end());
+  // the marks of blocks no longer candidates are cleared: every mark outside the candidates is zero
+  for (int b : candidates_) {
+    if (block_candidate_[b]) continue;
+    const auto [first, last] = cells_of(b);
+    for (unsigned char* mark : {ring_.data(), ring2_.data(), cell_mark_.data()}) std::fill(mark + first, mark + last, 0);
+    for (int j = block_edges_start_[b]; j < block_edges_start_[b + 1]; ++j) edge_mark_[block_edges_[j]] = 0;
+  }
+  candidates_.swap(next_candidates_);
+  const int nc = static_cast<int>(candidates_.size());
+  // 3. ring r (cells within r neighbours of material) by gathers from ring r - 1, over the
+  // candidates' cells: every mark is written by one thread
   unsigned char* inner = ring_.data();
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) inner[c] = U[c] > 0.0;
+  for (int k = 0; k < nc; ++k) {
+    const auto [first, last] = cells_of(candidates_[k]);
+    for (int c = first; c < last; ++c) inner[c] = U[c] > 0.0;
+  }
+  for (int c : source_cells_) inner[c] = 1;
   for (int r = 1; r <= rings; ++r) {
-    if (r == rings) {  // the edges from the ring inside the last
-#pragma omp parallel for schedule(static)
-      for (int e = 0; e < ne; ++e) {
-        const int right = mesh_.edge_cells[e][1];
-        edge_mark_[e] = inner[mesh_.edge_cells[e][0]] | (right >= 0 && inner[right]);
-      }
-    }
     unsigned char* next = r == rings ? cell_mark_.data() : (inner == ring_.data() ? ring2_.data() : ring_.data());
 #pragma omp parallel for schedule(static)
-    for (int c = 0; c < n; ++c) {
-      const auto& nb = mesh_.cell_neighbors[c];
-      next[c] = inner[c] | (nb[0] >= 0 && inner[nb[0]]) | (nb[1] >= 0 && inner[nb[1]]) | (nb[2] >= 0 && inner[nb[2]]);
+    for (int k = 0; k < nc; ++k) {
+      const int b = candidates_[k];
+      if (r == rings)  // the edges from the ring inside the last
+        for (int j = block_edges_start_[b]; j < block_edges_start_[b + 1]; ++j) {
+          const int e = block_edges_[j], right = mesh_.edge_cells[e][1];
+          edge_mark_[e] = inner[mesh_.edge_cells[e][0]] | (right >= 0 && inner[right]);
+        }
+      const auto [first, last] = cells_of(b);
+      for (int c = first; c < last; ++c) {
+        const auto& nb = ring_neighbours_[c];
+        next[c] = inner[c] | inner[nb[0]] | inner[nb[1]] | inner[nb[2]];
+      }
     }
     inner = next;
   }
@@ -199,10 +288,18 @@ void Solver<Model>::build_active_set(const double* U, int rings) {
     if (!edge_mark_[e]) std::fill_n(&flux_[static_cast<std::size_t>(e) * NC], NC, 0.0);
   active_cells_.clear();
   active_edges_.clear();
-  for (int c = 0; c < n; ++c)
-    if (cell_mark_[c]) active_cells_.push_back(c);
-  for (int e = 0; e < ne; ++e)
-    if (edge_mark_[e]) active_edges_.push_back(e);
+  for (int b : candidates_) {
+    const auto [first, last] = cells_of(b);
+    for (int c = first; c < last; ++c)
+      if (cell_mark_[c]) active_cells_.push_back(c);
+    for (int j = block_edges_start_[b]; j < block_edges_start_[b + 1]; ++j)
+      if (edge_mark_[block_edges_[j]]) active_edges_.push_back(block_edges_[j]);
+  }
+}
+
+template <class Model>
+int Solver<Model>::stages() const {
+  return options_.time_integrator == TimeIntegrator::euler ? 1 : options_.time_integrator == TimeIntegrator::ssp_rk2 ? 2 : 3;
 }
 
 template <class Model>
@@ -705,10 +802,8 @@ void Solver<Model>::fail(int c, const std::string& what) {
 
 template <class Model>
 double Solver<Model>::step(double dt_max) {
-  U0_ = U_;
-  const int stages = options_.time_integrator == TimeIntegrator::euler ? 1
-                     : options_.time_integrator == TimeIntegrator::ssp_rk2 ? 2
-                                                                           : 3;
+  const bool from_outside = !primitives_current_;  // the state was set or restored since the last step
+  const int stages = this->stages();
   // SSP Runge–Kutta (Gottlieb, Shu & Tadmor 2001) as convex combinations of Euler steps E:
   //   RK2: U1 = E(U0), U = (U0 + E(U1))/2;  RK3: U1 = E(U0), U2 = 3/4 U0 + 1/4 E(U1), U = 1/3 U0 + 2/3 E(U2)
   static constexpr double a_rk2[2] = {0.0, 0.5};
@@ -727,7 +822,17 @@ double Solver<Model>::step(double dt_max) {
       // the primitives come from the last update; after a change from outside, from U_
       if (!primitives_current_) compute_primitives(U_.data());
       if (stage == 0) {
-        build_active_set(U_.data(), stages);
+        // the step's start, to combine with and to restore: only the cells the last step updated
+        // changed since it was taken
+        if (from_outside || !options_.active_set) {
+          U0_ = U_;
+        } else {
+          const int n = mesh_.n_cells, na = static_cast<int>(active_cells_.size());
+#pragma omp parallel for schedule(static)
+          for (int k = 0; k < na; ++k)
+            for (int v = 0; v < NC; ++v) U0_[static_cast<std::size_t>(v) * n + active_cells_[k]] = U_[static_cast<std::size_t>(v) * n + active_cells_[k]];
+        }
+        build_active_set(U_.data(), from_outside);
         last_active_ = static_cast<long>(active_cells_.size());
         active_cell_steps += last_active_;
       }

@@ -70,3 +70,69 @@ TEST(Determinism, MixtureModelIdenticalForThreadsAndActiveSet) {
   EXPECT_EQ(run(mesh, MixtureModel(p), false, 2), ref);
   EXPECT_EQ(run(mesh, MixtureModel(p), true, 2), ref);
 }
+
+namespace {
+// A dry horizontal channel fed through its left side by an inflow (prescribed depth and speed)
+// or a fixed depth; the right side is an outflow.
+std::vector<double> fill_dry_channel(const Mesh& mesh, BoundaryCondition inlet, bool active, double* mass) {
+  SchemeOptions opt;
+  opt.active_set = active;
+  // a fixed depth at rest beside a dry cell at rest passes nothing with the rest-preserving flux
+  // (docs/scheme.md): without it the depth difference drives an inflow
+  opt.rest_preserving = inlet.kind != BoundaryKind::fixed_depth;
+  std::vector<BoundaryCondition> bc;
+  for (const auto& name : mesh.boundary_names)
+    bc.push_back(name == "inlet" ? inlet : BoundaryCondition{name == "outflow" ? BoundaryKind::outflow : BoundaryKind::wall, {}});
+  const ChuteProfile flat({ChuteSegment{4.0, 0.0, 0.0}});
+  DryModel::Parameters p;
+  p.basal_friction_angle = 10 * deg;
+  Solver<DryModel> s(mesh, flat, DryModel(p), opt, bc);
+  while (s.time < 0.4) s.step(1.0);
+  *mass = 0.0;
+  for (int c = 0; c < mesh.n_cells; ++c) *mass += s.cons(0)[c] * mesh.area[c];
+  return std::vector<double>(s.cons(0), s.cons(0) + 3 * static_cast<std::size_t>(mesh.n_cells));
+}
+}  // namespace
+
+TEST(Determinism, ActiveSetLetsMaterialInThroughInflowAndFixedDepthBoundaries) {
+  // material enters a dry mesh only through its boundary: the active set must start there
+  const Mesh mesh = test::rectangle(0.0, 4.0, 0.0, 0.5, 0.05, nullptr, {"wall", "outflow", "wall", "inlet"});
+  BoundaryCondition inflow{BoundaryKind::inflow, {}};
+  inflow.inflow = {0.05, 0.5, 0.0};
+  BoundaryCondition fixed{BoundaryKind::fixed_depth, {}};
+  fixed.depth = 0.05;
+  for (const BoundaryCondition& inlet : {inflow, fixed}) {
+    double mass_all = 0.0, mass_active = 0.0;
+    const auto all = fill_dry_channel(mesh, inlet, false, &mass_all);
+    EXPECT_GT(mass_all, 0.01 * 0.05 * 0.5);  // a front came in (at least 1 cm of channel filled)
+    EXPECT_EQ(fill_dry_channel(mesh, inlet, true, &mass_active), all);
+  }
+}
+
+TEST(Determinism, RestoredStepIsRetakenIdentically) {
+  // the step's start is saved only for the cells the last step changed: undoing a step and taking
+  // it again gives the same bits as never undoing it
+  const Mesh mesh = dam_mesh();
+  DryModel::Parameters p;
+  p.basal_friction_angle = 24 * deg;
+  const ChuteProfile& chute = darmstadt;
+  auto make = [&] {
+    Solver<DryModel> s(mesh, chute, DryModel(p), SchemeOptions{}, test::walls_and_outflow(mesh));
+    InitialCondition ic;
+    ic.kind = "spherical_cap", ic.center = {0.3135, 0.0}, ic.radius = 0.238, ic.offset = 0.178;
+    set_initial_state(s, ic);
+    return s;
+  };
+  Solver<DryModel> straight = make(), undone = make();
+  for (int k = 0; k < 120; ++k) {
+    straight.step(1.0);
+    undone.step(1.0);
+    if (k % 40 == 39) {  // undo one step, then take it again
+      undone.restore_previous();
+      undone.step(1.0);
+    }
+  }
+  EXPECT_EQ(undone.time, straight.time);
+  const auto state = [&](const Solver<DryModel>& s) { return std::vector<double>(s.cons(0), s.cons(0) + 3 * static_cast<std::size_t>(mesh.n_cells)); };
+  EXPECT_EQ(state(undone), state(straight));
+}
