@@ -388,27 +388,27 @@ class Run {
         << " s fell below min_time_step = " << sc_.min_time_step << " s (time-step collapse)";
       throw RunFailure(s.str());
     }
-    // in fixed blocks of cells, summed in block order: the same bits for any thread count
-    const std::vector<int>& cells = solver_.active_cell_list();
-    const int na = static_cast<int>(cells.size());
-    const int blocks = (na + stats_block - 1) / stats_block;
-    block_stats_.assign(blocks, Stats{});
-    int first_too_fast = na;
+    // over the solver's blocks that may hold material (frozen films too, which the step left
+    // out), block by block, summed in block order: the same bits for any thread count
+    const std::vector<int>& blocks = solver_.material_blocks();
+    const int nb = static_cast<int>(blocks.size()), n = mesh_.n_cells;
+    constexpr int block_cells = Solver<Model>::block_cells;
+    block_stats_.assign(nb, Stats{});
+    int first_too_fast = n;
 #pragma omp parallel for schedule(static) reduction(min : first_too_fast)
-    for (int b = 0; b < blocks; ++b) {
+    for (int k = 0; k < nb; ++k) {
       Stats st;
-      for (int k = b * stats_block; k < std::min(na, (b + 1) * stats_block); ++k) {
-        const int c = cells[k];
+      for (int c = blocks[k] * block_cells; c < std::min(n, (blocks[k] + 1) * block_cells); ++c) {
         double P[Model::n_prim];
         solver_.primitive(c, P);
         const double speed = speed_of(P);
         add(st, c, P, speed);
-        if (speed > sc_.numerics.max_speed) first_too_fast = std::min(first_too_fast, k);
+        if (speed > sc_.numerics.max_speed) first_too_fast = std::min(first_too_fast, c);
       }
-      block_stats_[b] = st;
+      block_stats_[k] = st;
     }
-    if (first_too_fast < na) {
-      const int c = cells[first_too_fast];
+    if (first_too_fast < n) {
+      const int c = first_too_fast;
       double P[Model::n_prim];
       solver_.primitive(c, P);
       solver_.restore_previous();
@@ -426,18 +426,19 @@ class Run {
       step_stats_.vmax = std::max(step_stats_.vmax, st.vmax);
       step_stats_.front = std::max(step_stats_.front, st.front);
     }
+    // the running peaks once the step has passed its checks
 #pragma omp parallel for schedule(static)
-    for (int k = 0; k < na; ++k) {
-      double P[Model::n_prim];
-      solver_.primitive(cells[k], P);
-      recorder_.track(cells[k], P[0], speed_of(P));
-    }
+    for (int k = 0; k < nb; ++k)
+      for (int c = blocks[k] * block_cells; c < std::min(n, (blocks[k] + 1) * block_cells); ++c) {
+        double P[Model::n_prim];
+        solver_.primitive(c, P);
+        recorder_.track(c, P[0], speed_of(P));
+      }
   }
 
   struct Stats {
     double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
   };
-  static constexpr int stats_block = 1024;
   std::vector<Stats> block_stats_;
   void add(Stats& st, int c, const double* P, double speed) const {
     const double a = mesh_.area[c];

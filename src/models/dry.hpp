@@ -38,6 +38,9 @@ struct DryModel {
   static double inertial_mass(const double* U) { return U[H]; }
   static double mass_of_prim(const double* P) { return P[0]; }
   static constexpr int fraction_component = -1;  // no transported mass fraction
+  // A state at rest keeps its mass (no explicit mass source) and stays at rest (implicit_step):
+  // so a film the scheme holds still, with no mass flux, does not change (the active set skips it).
+  static constexpr bool rest_is_steady = true;
   // model fields for the outputs: none beyond h and the velocity
   static constexpr int n_outputs = 0;
   static constexpr std::array<const char*, 0> output_names{};

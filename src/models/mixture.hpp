@@ -39,6 +39,10 @@ struct MixtureModel {
   // m_s = Y m is carried by the mass flux with the donor cell's mass fraction Y (a transported
   // fraction of component 0): 0 <= Y <= 1, hence 0 <= phi <= 1, is kept exactly.
   static constexpr int fraction_component = MS;
+  // At rest no source changes m or m_s (explicit_source: momentum only; implicit_step: no
+  // dilatancy without speed) and the momentum stays zero: a film held still with no mass flux
+  // does not change (the active set skips it).
+  static constexpr bool rest_is_steady = true;
 
   struct Parameters {
     double gravity = 9.81;

@@ -140,7 +140,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * ngp_ * NQ, 0.0);
   bed_source_.assign(2 * static_cast<std::size_t>(n), 0.0);
   flux_.assign(static_cast<std::size_t>(mesh_.n_edges) * NC, 0.0);
-  drain_.assign(n, 1.0);
+  drain_.assign(n + 1, 1.0);  // drain_[n]: the outside of a boundary edge, never drained
   for (int e = 0; e < mesh_.n_edges; ++e)
     if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
   // the marks have one more entry, n, always zero: the neighbour across a boundary edge
@@ -196,7 +196,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
 }
 
 template <class Model>
-void Solver<Model>::build_active_set(const double* U, bool from_outside) {
+void Solver<Model>::build_active_set(const double* U, bool from_outside, bool freeze) {
   // Once per step, for all its stages: the cells within `rings` neighbours of a cell with
   // material (one stage moves material at most into a neighbour, so every cell that holds some at
   // a stage's start, and its neighbours, are in), and the edges with a cell within rings - 1 of
@@ -204,8 +204,11 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside) {
   // other cell is dry with dry neighbours at every stage: its update is exactly zero and its edges
   // carry no flux, so skipping them changes no bit of the result.
   const int n = mesh_.n_cells, ne = mesh_.n_edges, rings = stages();
+  frozen_dt_bound_ = INFINITY;
   if (!options_.active_set) {
     if (static_cast<int>(active_cells_.size()) != n) {
+      candidates_.resize(n_blocks_);
+      for (int b = 0; b < n_blocks_; ++b) candidates_[b] = b;
       active_cells_.resize(n);
       active_edges_.resize(ne);
       for (int c = 0; c < n; ++c) active_cells_[c] = c;
@@ -251,39 +254,99 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside) {
   }
   candidates_.swap(next_candidates_);
   const int nc = static_cast<int>(candidates_.size());
-  // 3. ring r (cells within r neighbours of material) by gathers from ring r - 1, over the
-  // candidates' cells: every mark is written by one thread
-  unsigned char* inner = ring_.data();
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < nc; ++k) {
-    const auto [first, last] = cells_of(candidates_[k]);
-    for (int c = first; c < last; ++c) inner[c] = U[c] > 0.0;
-  }
-  for (int c : source_cells_) inner[c] = 1;
-  for (int r = 1; r <= rings; ++r) {
-    unsigned char* next = r == rings ? cell_mark_.data() : (inner == ring_.data() ? ring2_.data() : ring_.data());
+  // 3. the seeds, ring 0: the cells with material, and those beside a boundary bringing some in.
+  // Freezing: a film (thinner than the dry depth) at rest keeps its state in a stage if its edges
+  // pass no mass, which the rest-preserving flux gives where the edge points on both sides are at
+  // rest, so wherever the cells within two neighbours are films at rest or dry. Over a step of S
+  // stages then, the films whose 2 S neighbours are all films at rest or dry (frozen) do not
+  // change, and the seeds are the material within 2 S neighbours of a live cell (material that
+  // is not a film at rest). Every ring is built by gathers from the one before, over the
+  // candidates' cells (a path of 2 S neighbours between two cells with material stays within S
+  // of one of them, so inside the candidates): every mark is written by one thread.
+  auto for_candidate_cells = [&](auto&& body) {
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < nc; ++k) {
-      const int b = candidates_[k];
-      if (r == rings)  // the edges from the ring inside the last
+      const auto [first, last] = cells_of(candidates_[k]);
+      for (int c = first; c < last; ++c) body(c);
+    }
+  };
+  auto dilate = [&](const unsigned char* from, unsigned char* to) {
+    for_candidate_cells([&](int c) {
+      const auto& nb = ring_neighbours_[c];
+      to[c] = from[c] | from[nb[0]] | from[nb[1]] | from[nb[2]];
+    });
+  };
+  unsigned char* inner = ring_.data();
+  unsigned char* other = ring2_.data();
+  const bool freezing = freeze && Model::rest_is_steady && options_.rest_preserving && options_.dry_depth > 0.0;
+  if (!freezing) {
+    for_candidate_cells([&](int c) { inner[c] = U[c] > 0.0; });
+  } else {
+    const double* qx = U + static_cast<std::size_t>(Model::momentum_x) * n;
+    const double* qy = U + static_cast<std::size_t>(Model::momentum_y) * n;
+    for_candidate_cells([&](int c) {
+      double Uc[NC];
+      load<NC>(U, c, n, Uc);
+      inner[c] = U[c] > 0.0 && !(model_.depth(Uc) < options_.dry_depth && qx[c] == 0.0 && qy[c] == 0.0);
+    });
+    for (int c : source_cells_) inner[c] = 1;
+    for (int r = 0; r < 2 * rings; ++r) {
+      dilate(inner, other);
+      std::swap(inner, other);
+    }
+    // the seeds; and for the frozen films, a bound of their edges' largest wave speed: at rest it
+    // is the celerity at the edge points, whose depth is at most 3 h (a plane with vertex depths
+    // >= 0 and mean h) or, partially flooded, the flat level above the lowest vertex
+    double bound = INFINITY;
+#pragma omp parallel for schedule(static) reduction(min : bound)
+    for (int k = 0; k < nc; ++k) {
+      const auto [first, last] = cells_of(candidates_[k]);
+      for (int c = first; c < last; ++c) {
+        const bool material = U[c] > 0.0;
+        other[c] = inner[c] & material;
+        if (material && !inner[c]) {
+          const double* S = &cell_[static_cast<std::size_t>(c) * NS];
+          double P[NP];
+          for (int v = 0; v < NP; ++v) P[v] = S[v];
+          P[0] = S[0] < geometry_[c].partial_below ? S[NP] - sorted_bed_[c][0] : 3.0 * S[0];
+          for (int i = 0; i < 3; ++i) {
+            const int e = faces_[c].edge[i];
+            for (int g = 0; g < ngp_; ++g) {
+              const double celerity = model_.celerity(P, gp_cos_[e * ngp_ + g]);
+              if (celerity > 0.0) bound = std::min(bound, edge_cfl_radius_[e] / celerity);
+            }
+          }
+        }
+      }
+    }
+    frozen_dt_bound_ = bound;
+    std::swap(inner, other);
+  }
+  for (int c : source_cells_) inner[c] = 1;
+  // 4. the rings around the seeds; the edges from the ring inside the last
+  for (int r = 1; r <= rings; ++r) {
+    unsigned char* next = r == rings ? cell_mark_.data() : other;
+    if (r == rings) {
+#pragma omp parallel for schedule(static)
+      for (int k = 0; k < nc; ++k) {
+        const int b = candidates_[k];
         for (int j = block_edges_start_[b]; j < block_edges_start_[b + 1]; ++j) {
           const int e = block_edges_[j], right = mesh_.edge_cells[e][1];
           edge_mark_[e] = inner[mesh_.edge_cells[e][0]] | (right >= 0 && inner[right]);
         }
-      const auto [first, last] = cells_of(b);
-      for (int c = first; c < last; ++c) {
-        const auto& nb = ring_neighbours_[c];
-        next[c] = inner[c] | inner[nb[0]] | inner[nb[1]] | inner[nb[2]];
       }
     }
+    dilate(inner, next);
+    other = inner;
     inner = next;
   }
-  // a cell leaving the set is dry and stays so until it comes back: its entry in the buffer the
-  // coming updates would not write is made the dry one it has in cell_
+  // a cell leaving the set is dry or a frozen film and stays so until it comes back: its entry in
+  // the buffer the coming updates would not write is made the one it has in cell_
   for (int c : active_cells_)
     if (!cell_mark_[c]) std::copy_n(&cell_[static_cast<std::size_t>(c) * NS], NS, &next_[static_cast<std::size_t>(c) * NS]);
-  // an edge leaving the set has dry cells on both sides: its flux is zero, as if computed (the
-  // draining and the update of a cell still in the set read it)
+  // an edge leaving the set has dry cells or frozen films on both sides: its flux is made zero
+  // (the draining and the update of a cell still in the set read it: a dry cell or a frozen film,
+  // whose mass flux is zero and whose momentum is zeroed)
   for (int e : active_edges_)
     if (!edge_mark_[e]) std::fill_n(&flux_[static_cast<std::size_t>(e) * NC], NC, 0.0);
   active_cells_.clear();
@@ -723,9 +786,10 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
     for (int i = 0; i < 3; ++i) {
       const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
       double f = faces.signed_len[i];
-      if (draining) {  // the donor: the left cell when the flux is positive
-        const int donor = (H[0] > 0.0) == (f > 0.0) ? c : faces.nb[i];
-        if (donor >= 0) f *= drain_[donor];
+      if (draining) {  // the donor: the left cell when the flux is positive (selected, not branched on)
+        const int outside = faces.nb[i] >= 0 ? faces.nb[i] : n;
+        const int donor = (H[0] > 0.0) == (f > 0.0) ? c : outside;
+        f *= drain_[donor];
       }
       for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
     }
@@ -832,15 +896,22 @@ double Solver<Model>::step(double dt_max) {
           for (int k = 0; k < na; ++k)
             for (int v = 0; v < NC; ++v) U0_[static_cast<std::size_t>(v) * n + active_cells_[k]] = U_[static_cast<std::size_t>(v) * n + active_cells_[k]];
         }
-        build_active_set(U_.data(), from_outside);
-        last_active_ = static_cast<long>(active_cells_.size());
-        active_cell_steps += last_active_;
+        build_active_set(U_.data(), from_outside, true);
       }
     }
     { PhaseClock clock(times.seconds[1]); reconstruct(); }
     double dt_cfl;
     { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(); }
+    if (stage == 0 && std::min(dt_cfl, dt_max) > frozen_dt_bound_) {
+      // an edge of a frozen film left out might have set a shorter step (a flow almost at rest):
+      // the first stage again with every film in
+      { PhaseClock clock(times.seconds[0]); build_active_set(U_.data(), false, false); }
+      { PhaseClock clock(times.seconds[1]); reconstruct(); }
+      { PhaseClock clock(times.seconds[2]); dt_cfl = compute_fluxes(); }
+    }
     if (stage == 0) {
+      last_active_ = static_cast<long>(active_cells_.size());
+      active_cell_steps += last_active_;
       dt = std::min(dt_cfl, dt_max);
       if (!(dt > 0.0) || !std::isfinite(dt)) {
         std::ostringstream s;

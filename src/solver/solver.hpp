@@ -78,8 +78,11 @@ class Solver {
   double fraction_source = 0.0, last_source = 0.0;
   long active_cell_steps = 0;  // cells computed, summed over steps (the step's active set)
   int active_cells() const { return static_cast<int>(active_cells_.size()); }
-  // The cells of the last step's active set: every cell with material is among them.
+  // The cells of the last step's active set.
   const std::vector<int>& active_cell_list() const { return active_cells_; }
+  // Every cell with material lies in these blocks of block_cells consecutive cells (ascending).
+  static constexpr int block_cells = 64;
+  const std::vector<int>& material_blocks() const { return candidates_; }
   long cell_steps = 0;
   PhaseTimes times;
 
@@ -87,7 +90,8 @@ class Solver {
   double velocity_factor(double h, double M) const;  // desingularised 1/M
   // from_outside: the state was set from outside since the last build (every cell may hold material)
   int stages() const;  // of the time integrator
-  void build_active_set(const double* U, bool from_outside);
+  // freeze: leave out films at rest far from moving or thick material (SPEC §4, docs/scheme.md)
+  void build_active_set(const double* U, bool from_outside, bool freeze);
   // The primitives of cell c from its conserved state Uc, and (last) the surface level used for
   // the gradients: the flat rest level where the cell is partially flooded. One out-of-line
   // function, so every caller gets the same bits.
@@ -162,7 +166,6 @@ class Solver {
   // The build costs what the flow covers, not the mesh: cells go in blocks of block_cells
   // consecutive ones; only blocks within `rings` blocks of one with material (the candidates)
   // are looked at, and every mark outside them is zero.
-  static constexpr int block_cells = 64;
   int n_blocks_ = 0;
   std::vector<int> block_reach_start_, block_reach_;  // per block: the blocks of the cells within one neighbour per stage of its cells
   std::vector<int> block_edges_start_, block_edges_;            // per block: the edges whose left cell is in it
@@ -170,6 +173,9 @@ class Solver {
   std::vector<int> candidates_;         // the candidate blocks of the last build, ascending
   std::vector<int> next_candidates_, scan_;  // the build's work lists (kept: no allocation per step)
   std::vector<unsigned char> block_material_, block_candidate_;
+  // the time step the edges of the frozen films left out allow at least (their largest wave
+  // speed is bounded by their depths); a step longer than this is taken again without freezing
+  double frozen_dt_bound_ = INFINITY;
   double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
 };
 

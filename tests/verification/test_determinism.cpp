@@ -136,3 +136,65 @@ TEST(Determinism, RestoredStepIsRetakenIdentically) {
   const auto state = [&](const Solver<DryModel>& s) { return std::vector<double>(s.cons(0), s.cons(0) + 3 * static_cast<std::size_t>(mesh.n_cells)); };
   EXPECT_EQ(state(undone), state(straight));
 }
+
+namespace {
+// The cap of the dam chute and, from just below it (x = 0.5 m) on, a film at rest thinner than
+// the dry depth (the residue a passing flow leaves): films far from the flow are frozen until
+// the avalanche comes over them.
+constexpr double film_from = 0.5;
+template <class Model>
+std::vector<double> run_with_film(const Mesh& mesh, const Model& model, bool active, bool with_cap, long* active_steps,
+                                  double* time) {
+  SchemeOptions opt;
+  opt.active_set = active;
+  Solver<Model> s(mesh, darmstadt, model, opt, test::walls_and_outflow(mesh));
+  if (with_cap) {
+    InitialCondition ic;
+    ic.kind = "spherical_cap", ic.center = {0.3135, 0.0}, ic.radius = 0.238, ic.offset = 0.178, ic.solid_fraction = 0.61;
+    set_initial_state(s, ic);
+  }
+  for (int c = 0; c < mesh.n_cells; ++c)
+    if (mesh.centroid_x[c] > film_from) {
+      const double P[4] = {opt.dry_depth * (0.3 + 0.2 * std::sin(40 * mesh.centroid_y[c])), 0.0, 0.0, 0.6};
+      s.set_primitive(c, P);
+    }
+  for (int k = 0; k < 250; ++k) s.step(1.0);
+  *active_steps = s.active_cell_steps;
+  *time = s.time;
+  return std::vector<double>(s.cons(0), s.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh.n_cells);
+}
+}  // namespace
+
+TEST(Determinism, FrozenFilmsLeftOutChangeNoBit) {
+  const Mesh mesh = dam_mesh();
+  int film_cells = 0;
+  for (int c = 0; c < mesh.n_cells; ++c) film_cells += mesh.centroid_x[c] > film_from;
+  DryModel::Parameters p;
+  p.basal_friction_angle = 24 * deg;
+  MixtureModel::Parameters pm;
+  pm.basal_friction_angle = 24 * deg, pm.dilatancy_k1 = 1.0, pm.dilatancy_k2 = 0.5;
+  long all_steps = 0, active_steps = 0;
+  double t_all = 0, t_active = 0;
+  const auto dry_all = run_with_film(mesh, DryModel(p), false, true, &all_steps, &t_all);
+  EXPECT_EQ(run_with_film(mesh, DryModel(p), true, true, &active_steps, &t_active), dry_all);
+  EXPECT_EQ(t_active, t_all);
+  // the film's cells were left out: they alone would be computed 250 times without freezing
+  EXPECT_LT(active_steps, 250L * film_cells);
+  const auto mixture_all = run_with_film(mesh, MixtureModel(pm), false, true, &all_steps, &t_all);
+  EXPECT_EQ(run_with_film(mesh, MixtureModel(pm), true, true, &active_steps, &t_active), mixture_all);
+  EXPECT_LT(active_steps, 250L * film_cells);
+}
+
+TEST(Determinism, StepsOfFilmsAloneAreSetByTheFilmsEdges) {
+  // nothing but films at rest: every one is frozen, yet their edges' wave speeds set the step of
+  // the all-cells run; the step is taken again with them (frozen_dt_bound), so the times agree
+  const Mesh mesh = dam_mesh();
+  DryModel::Parameters p;
+  p.basal_friction_angle = 24 * deg;
+  long all_steps = 0, active_steps = 0;
+  double t_all = 0, t_active = 0;
+  const auto all = run_with_film(mesh, DryModel(p), false, false, &all_steps, &t_all);
+  EXPECT_EQ(run_with_film(mesh, DryModel(p), true, false, &active_steps, &t_active), all);
+  EXPECT_EQ(t_active, t_all);
+  EXPECT_LT(t_all, 250.0);  // the films' edges did limit the step below dt_max = 1 s
+}
