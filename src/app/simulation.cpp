@@ -426,14 +426,15 @@ class Run {
       step_stats_.vmax = std::max(step_stats_.vmax, st.vmax);
       step_stats_.front = std::max(step_stats_.front, st.front);
     }
-    // the running peaks once the step has passed its checks
+    // the running peaks once the step has passed its checks: where the step changed the state
+    const std::vector<int>& cells = solver_.active_cell_list();
+    const int na = static_cast<int>(cells.size());
 #pragma omp parallel for schedule(static)
-    for (int k = 0; k < nb; ++k)
-      for (int c = blocks[k] * block_cells; c < std::min(n, (blocks[k] + 1) * block_cells); ++c) {
-        double P[Model::n_prim];
-        solver_.primitive(c, P);
-        recorder_.track(c, P[0], speed_of(P));
-      }
+    for (int k = 0; k < na; ++k) {
+      double P[Model::n_prim];
+      solver_.primitive(cells[k], P);
+      recorder_.track(cells[k], P[0], speed_of(P));
+    }
   }
 
   struct Stats {

@@ -399,16 +399,11 @@ double Solver<Model>::depth(int c) const {
 }
 
 template <class Model>
-void Solver<Model>::primitive(int c, double* P) const {
-  double S[NS];
-  const double* source = &cell_[static_cast<std::size_t>(c) * NS];  // the last update's
-  if (!primitives_current_) {
-    double local[NC];
-    load<NC>(U_.data(), c, mesh_.n_cells, local);
-    cell_primitives(c, local, S);
-    source = S;
-  }
-  for (int v = 0; v < NP; ++v) P[v] = source[v];
+void Solver<Model>::stale_primitive(int c, double* P) const {
+  double local[NC], S[NS];
+  load<NC>(U_.data(), c, mesh_.n_cells, local);
+  cell_primitives(c, local, S);
+  for (int v = 0; v < NP; ++v) P[v] = S[v];
 }
 
 template <class Model>

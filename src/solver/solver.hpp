@@ -60,7 +60,11 @@ class Solver {
   void set_primitive(int c, const double* P);
   // Primitive state of a cell with desingularised velocities (after a step: the one the solver
   // computed for the next stage).
-  void primitive(int c, double* P) const;
+  void primitive(int c, double* P) const {
+    if (!primitives_current_) return stale_primitive(c, P);
+    const double* source = &cell_[static_cast<std::size_t>(c) * NS];  // the last update's
+    for (int v = 0; v < NP; ++v) P[v] = source[v];
+  }
   double depth(int c) const;
 
   // One time step of at most dt_max; returns the step taken. Throws RunFailure (with the state
@@ -88,6 +92,7 @@ class Solver {
 
  private:
   double velocity_factor(double h, double M) const;  // desingularised 1/M
+  void stale_primitive(int c, double* P) const;      // primitive() from U_
   // from_outside: the state was set from outside since the last build (every cell may hold material)
   int stages() const;  // of the time integrator
   // freeze: leave out films at rest far from moving or thick material (SPEC §4, docs/scheme.md)
