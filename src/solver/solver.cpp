@@ -193,6 +193,22 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   source_cells_.erase(std::unique(source_cells_.begin(), source_cells_.end()), source_cells_.end());
   block_material_.assign(n_blocks_, 0);
   block_candidate_.assign(n_blocks_, 0);
+  block_count_.assign(2 * static_cast<std::size_t>(n_blocks_) + 2, 0);
+  // per cell, the shortest step the edges of a film at rest there allow: their largest wave speed
+  // is the celerity at the edge points, whose depth is below 3 dry_depth (a plane with vertex
+  // depths >= 0 and mean h < dry_depth) or, partially flooded, the flat level of dry_depth above
+  // the lowest vertex
+  film_dt_bound_.assign(n, INFINITY);
+  for (int c = 0; c < n; ++c) {
+    const auto& b = sorted_bed_[c];
+    double P[NP] = {};
+    P[0] = std::max(3.0 * options_.dry_depth, flat_level(options_.dry_depth, b[0], b[1], b[2]) - b[0]);
+    for (int i = 0; i < 3; ++i) {
+      const int e = faces_[c].edge[i];
+      for (int g = 0; g < ngp_; ++g)
+        film_dt_bound_[c] = std::min(film_dt_bound_[c], edge_cfl_radius_[e] / model_.celerity(P, gp_cos_[e * ngp_ + g]));
+    }
+  }
 }
 
 template <class Model>
@@ -271,10 +287,19 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
     }
   };
   auto dilate = [&](const unsigned char* from, unsigned char* to) {
-    for_candidate_cells([&](int c) {
-      const auto& nb = ring_neighbours_[c];
-      to[c] = from[c] | from[nb[0]] | from[nb[1]] | from[nb[2]];
-    });
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < nc; ++k) {
+      const auto [first, last] = cells_of(candidates_[k]);
+      // a block all in stays all in (most blocks inside the flow)
+      if (std::all_of(from + first, from + last, [](unsigned char m) { return m != 0; })) {
+        std::fill(to + first, to + last, 1);
+        continue;
+      }
+      for (int c = first; c < last; ++c) {
+        const auto& nb = ring_neighbours_[c];
+        to[c] = from[c] | from[nb[0]] | from[nb[1]] | from[nb[2]];
+      }
+    }
   };
   unsigned char* inner = ring_.data();
   unsigned char* other = ring2_.data();
@@ -294,9 +319,7 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
       dilate(inner, other);
       std::swap(inner, other);
     }
-    // the seeds; and for the frozen films, a bound of their edges' largest wave speed: at rest it
-    // is the celerity at the edge points, whose depth is at most 3 h (a plane with vertex depths
-    // >= 0 and mean h) or, partially flooded, the flat level above the lowest vertex
+    // the seeds; and the shortest step the frozen films' edges allow
     double bound = INFINITY;
 #pragma omp parallel for schedule(static) reduction(min : bound)
     for (int k = 0; k < nc; ++k) {
@@ -304,19 +327,7 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
       for (int c = first; c < last; ++c) {
         const bool material = U[c] > 0.0;
         other[c] = inner[c] & material;
-        if (material && !inner[c]) {
-          const double* S = &cell_[static_cast<std::size_t>(c) * NS];
-          double P[NP];
-          for (int v = 0; v < NP; ++v) P[v] = S[v];
-          P[0] = S[0] < geometry_[c].partial_below ? S[NP] - sorted_bed_[c][0] : 3.0 * S[0];
-          for (int i = 0; i < 3; ++i) {
-            const int e = faces_[c].edge[i];
-            for (int g = 0; g < ngp_; ++g) {
-              const double celerity = model_.celerity(P, gp_cos_[e * ngp_ + g]);
-              if (celerity > 0.0) bound = std::min(bound, edge_cfl_radius_[e] / celerity);
-            }
-          }
-        }
+        if (material && !inner[c]) bound = std::min(bound, film_dt_bound_[c]);
       }
     }
     frozen_dt_bound_ = bound;
@@ -342,21 +353,39 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
   }
   // a cell leaving the set is dry or a frozen film and stays so until it comes back: its entry in
   // the buffer the coming updates would not write is made the one it has in cell_
-  for (int c : active_cells_)
-    if (!cell_mark_[c]) std::copy_n(&cell_[static_cast<std::size_t>(c) * NS], NS, &next_[static_cast<std::size_t>(c) * NS]);
+  const int na = static_cast<int>(active_cells_.size()), nae = static_cast<int>(active_edges_.size());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < na; ++k)
+    if (const int c = active_cells_[k]; !cell_mark_[c])
+      std::copy_n(&cell_[static_cast<std::size_t>(c) * NS], NS, &next_[static_cast<std::size_t>(c) * NS]);
   // an edge leaving the set has dry cells or frozen films on both sides: its flux is made zero
   // (the draining and the update of a cell still in the set read it: a dry cell or a frozen film,
   // whose mass flux is zero and whose momentum is zeroed)
-  for (int e : active_edges_)
-    if (!edge_mark_[e]) std::fill_n(&flux_[static_cast<std::size_t>(e) * NC], NC, 0.0);
-  active_cells_.clear();
-  active_edges_.clear();
-  for (int b : candidates_) {
-    const auto [first, last] = cells_of(b);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nae; ++k)
+    if (const int e = active_edges_[k]; !edge_mark_[e]) std::fill_n(&flux_[static_cast<std::size_t>(e) * NC], NC, 0.0);
+  // the lists, in the candidates' order: each block's count, their running sums, then the entries
+  int* count = block_count_.data();  // cells of candidate k at count[2 k + 2], edges at count[2 k + 3]
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nc; ++k) {
+    const auto [first, last] = cells_of(candidates_[k]);
+    int cells = 0, edges = 0;
+    for (int c = first; c < last; ++c) cells += cell_mark_[c];
+    for (int j = block_edges_start_[candidates_[k]]; j < block_edges_start_[candidates_[k] + 1]; ++j) edges += edge_mark_[block_edges_[j]];
+    count[2 * k + 2] = cells, count[2 * k + 3] = edges;
+  }
+  for (int k = 0; k < nc; ++k) count[2 * k + 2] += count[2 * k], count[2 * k + 3] += count[2 * k + 1];
+  active_cells_.resize(count[2 * nc]);
+  active_edges_.resize(count[2 * nc + 1]);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nc; ++k) {
+    const auto [first, last] = cells_of(candidates_[k]);
+    int* cell_out = active_cells_.data() + count[2 * k];
     for (int c = first; c < last; ++c)
-      if (cell_mark_[c]) active_cells_.push_back(c);
-    for (int j = block_edges_start_[b]; j < block_edges_start_[b + 1]; ++j)
-      if (edge_mark_[block_edges_[j]]) active_edges_.push_back(block_edges_[j]);
+      if (cell_mark_[c]) *cell_out++ = c;
+    int* edge_out = active_edges_.data() + count[2 * k + 1];
+    for (int j = block_edges_start_[candidates_[k]]; j < block_edges_start_[candidates_[k] + 1]; ++j)
+      if (edge_mark_[block_edges_[j]]) *edge_out++ = block_edges_[j];
   }
 }
 

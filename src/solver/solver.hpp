@@ -181,6 +181,8 @@ class Solver {
   // the time step the edges of the frozen films left out allow at least (their largest wave
   // speed is bounded by their depths); a step longer than this is taken again without freezing
   double frozen_dt_bound_ = INFINITY;
+  std::vector<double> film_dt_bound_;   // per cell: the shortest step the edges of a film at rest there allow
+  std::vector<int> block_count_;        // the build's per-candidate counts of cells and edges, summed
   double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
 };
 
