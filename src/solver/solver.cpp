@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -279,13 +280,6 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
   // is not a film at rest). Every ring is built by gathers from the one before, over the
   // candidates' cells (a path of 2 S neighbours between two cells with material stays within S
   // of one of them, so inside the candidates): every mark is written by one thread.
-  auto for_candidate_cells = [&](auto&& body) {
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < nc; ++k) {
-      const auto [first, last] = cells_of(candidates_[k]);
-      for (int c = first; c < last; ++c) body(c);
-    }
-  };
   auto dilate = [&](const unsigned char* from, unsigned char* to) {
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < nc; ++k) {
@@ -304,16 +298,38 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
   unsigned char* inner = ring_.data();
   unsigned char* other = ring2_.data();
   const bool freezing = freeze && Model::rest_is_steady && options_.rest_preserving && options_.dry_depth > 0.0;
+  int live = 0;  // cells with material (not frozen films when freezing)
   if (!freezing) {
-    for_candidate_cells([&](int c) { inner[c] = U[c] > 0.0; });
+#pragma omp parallel for schedule(static) reduction(+ : live)
+    for (int k = 0; k < nc; ++k) {
+      const auto [first, last] = cells_of(candidates_[k]);
+      for (int c = first; c < last; ++c) live += inner[c] = U[c] > 0.0;
+    }
   } else {
     const double* qx = U + static_cast<std::size_t>(Model::momentum_x) * n;
     const double* qy = U + static_cast<std::size_t>(Model::momentum_y) * n;
-    for_candidate_cells([&](int c) {
-      double Uc[NC];
-      load<NC>(U, c, n, Uc);
-      inner[c] = U[c] > 0.0 && !(model_.depth(Uc) < options_.dry_depth && qx[c] == 0.0 && qy[c] == 0.0);
-    });
+#pragma omp parallel for schedule(static) reduction(+ : live)
+    for (int k = 0; k < nc; ++k) {
+      const auto [first, last] = cells_of(candidates_[k]);
+      for (int c = first; c < last; ++c) {
+        double Uc[NC];
+        load<NC>(U, c, n, Uc);
+        live += inner[c] = U[c] > 0.0 && !(model_.depth(Uc) < options_.dry_depth && qx[c] == 0.0 && qy[c] == 0.0);
+      }
+    }
+  }
+  if (live == n) {  // every cell holds material (a fully wet mesh): every cell and edge computed
+    std::fill(cell_mark_.begin(), cell_mark_.end() - 1, 1);
+    std::fill(edge_mark_.begin(), edge_mark_.end(), 1);
+    if (static_cast<int>(active_cells_.size()) != n || static_cast<int>(active_edges_.size()) != ne) {
+      active_cells_.resize(n);
+      active_edges_.resize(ne);
+      std::iota(active_cells_.begin(), active_cells_.end(), 0);
+      std::iota(active_edges_.begin(), active_edges_.end(), 0);
+    }
+    return;
+  }
+  if (freezing) {
     for (int c : source_cells_) inner[c] = 1;
     for (int r = 0; r < 2 * rings; ++r) {
       dilate(inner, other);
@@ -912,7 +928,7 @@ double Solver<Model>::step(double dt_max) {
       if (stage == 0) {
         // the step's start, to combine with and to restore: only the cells the last step updated
         // changed since it was taken
-        if (from_outside || !options_.active_set) {
+        if (from_outside || !options_.active_set || last_active_ == mesh_.n_cells) {
           U0_ = U_;
         } else {
           const int n = mesh_.n_cells, na = static_cast<int>(active_cells_.size());
