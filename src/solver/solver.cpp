@@ -457,9 +457,8 @@ template <class Model>
   // max(h^4, eps^4)), written for q = M u with the inertial mass M (h dry, rho h mixture).
   const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
   double u = 0.0, v = 0.0;
-  if (h > 0.0 && M > 0.0) {
-    const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y];
-    const double f = velocity_factor(h, M);
+  if (const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y]; h > 0.0 && M > 0.0 && (qx != 0.0 || qy != 0.0)) {
+    const double f = velocity_factor(h, M);  // (at rest: no division)
     u = qx * f, v = qy * f;
   }
   double P[NP];
@@ -678,7 +677,7 @@ void Solver<Model>::reconstruct_cells() {
           for (int v = 1; v < NP; ++v) Q[v] = P[v] + grad[v][0] * px[i * NGP + g] + grad[v][1] * py[i * NGP + g];
           if (!(Q[0] > 0.0)) {
             for (int v = 0; v < NP; ++v) Q[v] = 0.0;
-          } else if (const double h2 = Q[0] * Q[0]; h2 * h2 < eps4_) {
+          } else if (const double h2 = Q[0] * Q[0]; h2 * h2 < eps4_ && (Q[1] != 0.0 || Q[2] != 0.0)) {
             // desingularised at the point as in the cell (Kurganov & Petrova 2007, eq. 2.17, for
             // the reconstructed q = h u): a film thinner than the desingularisation depth carries
             // u sqrt(2) h² / sqrt(h^4 + eps^4), so a nanometre film does not set the time step
@@ -855,14 +854,15 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
       double u = 0.0;
       if (h > 0.0 && M > 0.0) {
-        const double factor = velocity_factor(h, M);
-        u = Uc[Model::momentum_x] * factor;
         if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
           Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
-          u = 0.0;
-        } else if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
-          Uc[Model::momentum_y] *= factor * M;
-          Uc[Model::momentum_x] = M * u;
+        } else {
+          const double factor = velocity_factor(h, M);
+          u = Uc[Model::momentum_x] * factor;
+          if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
+            Uc[Model::momentum_y] *= factor * M;
+            Uc[Model::momentum_x] = M * u;
+          }
         }
       }
       const double before = Uc[frac];
