@@ -6,8 +6,8 @@
 
 namespace granfv {
 
-inline void coulomb_projection(double& qx, double& qy, double impulse) {
-  const double q = std::sqrt(qx * qx + qy * qy);
+// q: |(qx, qy)|, where the caller has it
+inline void coulomb_projection(double& qx, double& qy, double q, double impulse) {
   if (q <= impulse) {
     qx = qy = 0.0;
   } else {
@@ -15,6 +15,10 @@ inline void coulomb_projection(double& qx, double& qy, double impulse) {
     qx *= f;
     qy *= f;
   }
+}
+
+inline void coulomb_projection(double& qx, double& qy, double impulse) {
+  coulomb_projection(qx, qy, std::sqrt(qx * qx + qy * qy), impulse);
 }
 
 }  // namespace granfv

@@ -171,7 +171,9 @@ struct MixtureModel {
     const double h = depth(U);
     const double phi = std::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0);
     const double inverse_m = 1.0 / m;
-    const double u = U[MU] * inverse_m, v = U[MV] * inverse_m, speed = std::sqrt(u * u + v * v);
+    // |q| once, beside the division: the speed and, after the drag, the Coulomb projection use it
+    const double momentum = std::sqrt(U[MU] * U[MU] + U[MV] * U[MV]);
+    const double u = U[MU] * inverse_m, speed = momentum * inverse_m;
     const MixtureClosure c = closure(h, speed, phi, s.cos_zeta);
     // dilatancy: d m_s/dt = -(rho_s rho_f~ / rho) 3 |u| tan psi
     if (param.dilatancy_k1 != 0.0 && speed > 0.0) {
@@ -192,7 +194,7 @@ struct MixtureModel {
     U[MV] *= drag;
     // Coulomb friction
     const double normal = std::max(0.0, c.effective_stress + (param.solid_density - param.fluid_density) * s.kappa * h * phi * u * u);
-    coulomb_projection(U[MU], U[MV], tau * c.friction * normal);
+    coulomb_projection(U[MU], U[MV], drag * momentum, tau * c.friction * normal);
   }
 
   // model fields for the outputs (SPEC §3.2): lambda = p_bed / (rho g h c) (0: depleted pore
