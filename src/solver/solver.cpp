@@ -214,12 +214,12 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
 
 template <class Model>
 void Solver<Model>::build_active_set(const double* U, bool from_outside, bool freeze) {
-  // Once per step, for all its stages: the cells within `rings` neighbours of a cell with
-  // material (one stage moves material at most into a neighbour, so every cell that holds some at
-  // a stage's start, and its neighbours, are in), and the edges with a cell within rings - 1 of
-  // one on either side (so the edges of every cell holding material at a stage's start). Every
-  // other cell is dry with dry neighbours at every stage: its update is exactly zero and its edges
-  // carry no flux, so skipping them changes no bit of the result.
+  // Once per step, for all its stages: the cells within `rings` neighbours of a seed (a cell with
+  // material that is not a frozen film, or beside a boundary bringing material in; one stage
+  // moves material at most into a neighbour, so every cell whose state can change at a stage, and
+  // its neighbours, are in), and the edges with a cell within rings - 1 of one on either side.
+  // Every other cell is dry with dry neighbours, or a frozen film, at every stage: its update
+  // gives back its state to the bit, so skipping it changes no bit of the result (docs/scheme.md).
   const int n = mesh_.n_cells, ne = mesh_.n_edges, rings = stages();
   frozen_dt_bound_ = INFINITY;
   if (!options_.active_set) {

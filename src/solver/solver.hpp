@@ -93,9 +93,9 @@ class Solver {
  private:
   double velocity_factor(double h, double M) const;  // desingularised 1/M
   void stale_primitive(int c, double* P) const;      // primitive() from U_
-  // from_outside: the state was set from outside since the last build (every cell may hold material)
   int stages() const;  // of the time integrator
-  // freeze: leave out films at rest far from moving or thick material (SPEC §4, docs/scheme.md)
+  // from_outside: the state was set from outside since the last build (every cell may hold
+  // material); freeze: leave out films at rest far from moving or thick material (docs/scheme.md)
   void build_active_set(const double* U, bool from_outside, bool freeze);
   // The primitives of cell c from its conserved state Uc, and (last) the surface level used for
   // the gradients: the flat rest level where the cell is partially flooded. One out-of-line
@@ -162,18 +162,18 @@ class Solver {
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
   std::vector<int> boundary_edges_;
   // the active set (SPEC §4), built once per step: the cells within one neighbour per stage of a
-  // cell with material, and the edges beside the cells one ring further in, in mesh order; the
-  // marks say who is in
+  // seed (material less frozen films, docs/scheme.md), and the edges beside the cells one ring
+  // further in, in the candidate blocks' order; the marks say who is in
   std::vector<int> active_cells_, active_edges_;
   std::vector<unsigned char> cell_mark_, edge_mark_, ring_, ring2_;  // ring_, ring2_: inner rings
   std::vector<std::array<int, 3>> ring_neighbours_;  // cell_neighbors with n for none
   long last_active_ = 0;
   // The build costs what the flow covers, not the mesh: cells go in blocks of block_cells
-  // consecutive ones; only blocks within `rings` blocks of one with material (the candidates)
-  // are looked at, and every mark outside them is zero.
+  // consecutive ones; only the blocks that the cells within the step's rings of a block with
+  // material lie in (the candidates) are looked at, and every mark outside them is zero.
   int n_blocks_ = 0;
   std::vector<int> block_reach_start_, block_reach_;  // per block: the blocks of the cells within one neighbour per stage of its cells
-  std::vector<int> block_edges_start_, block_edges_;            // per block: the edges whose left cell is in it
+  std::vector<int> block_edges_start_, block_edges_;  // per block: the edges whose left cell is in it
   std::vector<int> source_cells_;       // cells beside a boundary that brings material in (inflow, fixed depth > 0)
   std::vector<int> candidates_;         // the candidate blocks of the last build, ascending
   std::vector<int> next_candidates_, scan_;  // the build's work lists (kept: no allocation per step)
