@@ -222,18 +222,19 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
   // gives back its state to the bit, so skipping it changes no bit of the result (docs/scheme.md).
   const int n = mesh_.n_cells, ne = mesh_.n_edges, rings = stages();
   frozen_dt_bound_ = INFINITY;
-  if (!options_.active_set) {
-    if (static_cast<int>(active_cells_.size()) != n) {
-      candidates_.resize(n_blocks_);
-      for (int b = 0; b < n_blocks_; ++b) candidates_[b] = b;
-      active_cells_.resize(n);
-      active_edges_.resize(ne);
-      for (int c = 0; c < n; ++c) active_cells_[c] = c;
-      for (int e = 0; e < ne; ++e) active_edges_[e] = e;
-      std::fill(edge_mark_.begin(), edge_mark_.end(), 1);
-    }
-    return;
-  }
+  // every cell and edge computed (the lists are full exactly when every mark is set)
+  auto activate_all = [&] {
+    if (static_cast<int>(active_cells_.size()) == n && static_cast<int>(active_edges_.size()) == ne) return;
+    candidates_.resize(n_blocks_);
+    std::iota(candidates_.begin(), candidates_.end(), 0);
+    active_cells_.resize(n);
+    active_edges_.resize(ne);
+    std::iota(active_cells_.begin(), active_cells_.end(), 0);
+    std::iota(active_edges_.begin(), active_edges_.end(), 0);
+    std::fill(cell_mark_.begin(), cell_mark_.end() - 1, 1);  // the last: the outside, never in
+    std::fill(edge_mark_.begin(), edge_mark_.end(), 1);
+  };
+  if (!options_.active_set) return activate_all();
   auto cells_of = [&](int b) { return std::pair{b * block_cells, std::min(n, (b + 1) * block_cells)}; };
   // 1. the blocks holding material: only the last candidates can (no update wrote a cell outside
   // them), unless the state was set from outside
@@ -299,36 +300,22 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
   unsigned char* other = ring2_.data();
   const bool freezing = freeze && Model::rest_is_steady && options_.rest_preserving && options_.dry_depth > 0.0;
   int live = 0;  // cells with material (not frozen films when freezing)
-  if (!freezing) {
+  const double* qx = U + static_cast<std::size_t>(Model::momentum_x) * n;
+  const double* qy = U + static_cast<std::size_t>(Model::momentum_y) * n;
 #pragma omp parallel for schedule(static) reduction(+ : live)
-    for (int k = 0; k < nc; ++k) {
-      const auto [first, last] = cells_of(candidates_[k]);
-      for (int c = first; c < last; ++c) live += inner[c] = U[c] > 0.0;
-    }
-  } else {
-    const double* qx = U + static_cast<std::size_t>(Model::momentum_x) * n;
-    const double* qy = U + static_cast<std::size_t>(Model::momentum_y) * n;
-#pragma omp parallel for schedule(static) reduction(+ : live)
-    for (int k = 0; k < nc; ++k) {
-      const auto [first, last] = cells_of(candidates_[k]);
-      for (int c = first; c < last; ++c) {
+  for (int k = 0; k < nc; ++k) {
+    const auto [first, last] = cells_of(candidates_[k]);
+    for (int c = first; c < last; ++c) {
+      bool in = U[c] > 0.0;
+      if (freezing && in) {  // not a film at rest
         double Uc[NC];
         load<NC>(U, c, n, Uc);
-        live += inner[c] = U[c] > 0.0 && !(model_.depth(Uc) < options_.dry_depth && qx[c] == 0.0 && qy[c] == 0.0);
+        in = !(model_.depth(Uc) < options_.dry_depth && qx[c] == 0.0 && qy[c] == 0.0);
       }
+      live += inner[c] = in;
     }
   }
-  if (live == n) {  // every cell holds material (a fully wet mesh): every cell and edge computed
-    std::fill(cell_mark_.begin(), cell_mark_.end() - 1, 1);
-    std::fill(edge_mark_.begin(), edge_mark_.end(), 1);
-    if (static_cast<int>(active_cells_.size()) != n || static_cast<int>(active_edges_.size()) != ne) {
-      active_cells_.resize(n);
-      active_edges_.resize(ne);
-      std::iota(active_cells_.begin(), active_cells_.end(), 0);
-      std::iota(active_edges_.begin(), active_edges_.end(), 0);
-    }
-    return;
-  }
+  if (live == n) return activate_all();  // every cell holds material (a fully wet mesh)
   if (freezing) {
     for (int c : source_cells_) inner[c] = 1;
     for (int r = 0; r < 2 * rings; ++r) {
