@@ -751,9 +751,12 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
   for (int k = 0; k < na; ++k) {
     const int c = active_cells_[k];
     const CellFaces& faces = faces_[c];
-    double out = 0.0;
-    for (int i = 0; i < 3; ++i)
-      out += std::max(0.0, faces.signed_len[i] * flux_[static_cast<std::size_t>(faces.edge[i]) * NC]);
+    // the outgoing parts, selected lane by lane: the signs vary from edge to edge, so a branch
+    // per edge is mispredicted half the time
+    Lanes part = {0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < 3; ++i) part[i] = faces.signed_len[i] * flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+    part = part > 0.0 ? part : 0.0;
+    const double out = part[0] + part[1] + part[2];
     const double content = U[c] * faces.area;
     drain_[c] = (out * dt > content) ? content / (out * dt) : 1.0;
   }
