@@ -90,6 +90,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);
   next_ = cell_;
   geometry_.resize(n);
+  bed_.resize(n);
   faces_.resize(n);
   if (options_.limiter == Limiter::minmod)
     planes_.resize(n);
@@ -102,7 +103,8 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
     f.area = mesh_.area[c];
     f.inv_area = 1.0 / mesh_.area[c];
     g.cos_zeta = slope_[c].cos_zeta;
-    g.partial_below = options_.wet_dry_reconstruction ? sorted_bed_[c][2] - mesh_.cell_bed[c] : -INFINITY;
+    bed_[c].bed = mesh_.cell_bed[c];
+    bed_[c].partial_below = options_.wet_dry_reconstruction ? sorted_bed_[c][2] - mesh_.cell_bed[c] : -INFINITY;
     for (int i = 0; i < 3; ++i) {
       const int node = mesh_.cell_nodes[c][i];
       g.vx[i] = mesh_.node_x[node] - cx;
@@ -455,11 +457,12 @@ template <class Model>
   }
   for (int k = 0; k < NP; ++k) out[k] = P[k];
   const double depth = P[0];
-  if (depth < geometry_[c].partial_below) {
+  const CellBed& bed = bed_[c];
+  if (depth < bed.partial_below) {
     const auto& b = sorted_bed_[c];
-    out[NP] = depth > 0.0 ? flat_level(depth, b[0], b[1], b[2]) : mesh_.cell_bed[c];
+    out[NP] = depth > 0.0 ? flat_level(depth, b[0], b[1], b[2]) : bed.bed;
   } else {
-    out[NP] = mesh_.cell_bed[c] + depth;
+    out[NP] = bed.bed + depth;
   }
   if constexpr (has_fraction) out[NP + 1] = Uc[0] > 0.0 ? Uc[Model::fraction_component] / Uc[0] : 0.0;
 }
@@ -579,7 +582,7 @@ void Solver<Model>::reconstruct_cells() {
     double grad[NP][2] = {};
     double gwx = 0.0, gwy = 0.0;  // reconstructed surface gradient, for the bed source
     const bool wet = h > 0.0;
-    const bool partial = h < geo.partial_below;
+    const bool partial = h < bed_[c].partial_below;
     // the surface w is reconstructed (order 1: constant, w = w*), so the depth at the edge points
     // follows the bed: the well-balanced first order of Kurganov & Petrova (2007) too
     if (wet && !partial) {

@@ -128,7 +128,6 @@ class Solver {
     double vx[3], vy[3], vb[3];     // vertex offsets from the centroid, vertex beds
     double lnx[3], lny[3];          // outward normal times length / area of local edge i (vertices i, i+1)
     double cos_zeta;
-    double partial_below;           // a cell thinner than this is partially flooded (-inf: never)
     int slot[3];                    // this side's first point in pts_
     unsigned char side[3];          // 0: the cell is the edge's left cell
   };
@@ -137,7 +136,14 @@ class Solver {
     double area, inv_area;
     int edge[3], nb[3];             // edge id; neighbour (-1: boundary)
   };
+  // what a cell's surface level needs (the update's primitives read it: kept apart from the
+  // larger records)
+  struct CellBed {
+    double bed;                     // the bed at the centroid
+    double partial_below;           // a cell thinner than this is partially flooded (-inf: never)
+  };
   std::vector<CellGeometry> geometry_;
+  std::vector<CellBed> bed_;
   std::vector<CellFaces> faces_;
   std::vector<LeastSquaresStencil> least_squares_;  // per cell (Barth–Jespersen, none)
   std::vector<PlaneStencil> planes_;                // per cell (minmod)
