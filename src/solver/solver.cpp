@@ -546,6 +546,16 @@ template <class Model>
 template <int NGP, bool SECOND, Limiter LIMITER>
 void Solver<Model>::reconstruct_cells() {
   constexpr int NPTS = 3 * NGP;
+  // the gradients' four lanes: entries first_lane.. of a cell's record (primitives, surface)
+  constexpr int first_lane = NP - 3, surface = 3;
+  static_assert(first_lane >= 0 && NP + 1 - first_lane == 4, "the gradients take four lanes: the primitives 1.. and the surface");
+  using Mask = long long __attribute__((vector_size(32)));
+  const Mask gradient_lanes = {first_lane == 0 ? 0 : -1, -1, -1, -1}, surface_lane = {0, 0, 0, -1};
+  auto load_lanes = [](const double* from) {
+    Lanes l;
+    std::memcpy(&l, from, sizeof l);
+    return l;
+  };
   const int na = static_cast<int>(active_cells_.size());
   const double gt[2] = {gauss_t_[0], gauss_t_[1]}, gauss_weight[2] = {gauss_w_[0], gauss_w_[1]};
 #pragma omp parallel for schedule(static)
@@ -579,7 +589,8 @@ void Solver<Model>::reconstruct_cells() {
     }
     // vertex values of h and the gradients of the other primitives
     double hv[3] = {h, h, h};
-    double grad[NP][2] = {};
+    Lanes grad_x{}, grad_y{};  // lanes as the records' from first_lane: the primitives 1.., the surface
+    const Lanes mine = load_lanes(self + first_lane);
     double gwx = 0.0, gwy = 0.0;  // reconstructed surface gradient, for the bed source
     const bool wet = h > 0.0;
     const bool partial = h < bed_[c].partial_below;
@@ -588,27 +599,29 @@ void Solver<Model>::reconstruct_cells() {
     if (wet && !partial) {
       double g0x = 0.0, g0y = 0.0;
       if constexpr (SECOND) {
-        // neighbour minus cell, lane 0 the surface w, lanes 1.. the other primitives
-        static_assert(NP <= 4, "the gradients take four lanes");
+        // neighbour minus cell, in the lanes of the cells' records from entry first_lane: the
+        // primitives 1.. (primitive v in lane v - first_lane) and the surface w (lane 3); a
+        // lane before primitive 1 (the dry depth's) is zero
         Lanes d[3];
         for (int m = 0; m < 3; ++m) {
-          d[m] = Lanes{0.0, 0.0, 0.0, 0.0};
           const int nb = faces.nb[m];
           if (nb >= 0) {
             const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
-            d[m][0] = other[NP] - wstar;
-            const bool nb_wet = other[0] > 0.0;
-            for (int v = 1; v < NP; ++v) d[m][v] = nb_wet ? other[v] - P[v] : 0.0;
+            const Lanes diff = load_lanes(other + first_lane) - mine;
+            // beside a dry neighbour only the surface has a difference
+            d[m] = (other[0] > 0.0 ? gradient_lanes : surface_lane) ? diff : Lanes{};
           } else {  // ghost state by the boundary kind
             double G[NP];
             ghost(P, faces.edge[m], G);
-            d[m][0] = G[0] - h;
-            for (int v = 1; v < NP; ++v) d[m][v] = G[v] - P[v];
+            d[m] = Lanes{};
+            d[m][surface] = G[0] - h;
+            for (int v = 1; v < NP; ++v) d[m][v - first_lane] = G[v] - P[v];
           }
         }
-        Lanes gx, gy;
+        Lanes& gx = grad_x;
+        Lanes& gy = grad_y;
         if constexpr (LIMITER == Limiter::minmod) {
-          for (int v = 0; v < NP; ++v) {
+          for (int v = 0; v < 4; ++v) {
             const double df[3] = {d[0][v], d[1][v], d[2][v]};
             minmod_gradient(planes_[c], df, gx[v], gy[v]);
           }
@@ -616,8 +629,7 @@ void Solver<Model>::reconstruct_cells() {
           least_squares_gradients(least_squares_[c], d, gx, gy);
         }
         if constexpr (LIMITER != Limiter::none) clip_gradients<NPTS>(d, px, py, gx, gy);
-        g0x = gx[0], g0y = gy[0];
-        for (int v = 1; v < NP; ++v) grad[v][0] = gx[v], grad[v][1] = gy[v];
+        g0x = gx[surface], g0y = gy[surface];
       }
       // depths at the vertices; where the surface would fall below the bed, move the plane so the
       // vertex depths stay >= 0 with the same mean (positivity, Bryson et al. 2011 sect. 2.2)
@@ -664,7 +676,8 @@ void Solver<Model>::reconstruct_cells() {
           } else {
             Q[0] = (1 - s) * hv[i] + s * hv[j];
           }
-          for (int v = 1; v < NP; ++v) Q[v] = P[v] + grad[v][0] * px[i * NGP + g] + grad[v][1] * py[i * NGP + g];
+          const Lanes at_point = mine + grad_x * px[i * NGP + g] + grad_y * py[i * NGP + g];
+          for (int v = 1; v < NP; ++v) Q[v] = at_point[v - first_lane];
           if (!(Q[0] > 0.0)) {
             for (int v = 0; v < NP; ++v) Q[v] = 0.0;
           } else if (const double h2 = Q[0] * Q[0]; h2 * h2 < eps4_ && (Q[1] != 0.0 || Q[2] != 0.0)) {
