@@ -7,6 +7,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# errno is never read: square roots compile to the instruction alone (no check and library call for
+# a negative argument)
+add_compile_options(-fno-math-errno)
 
 option(GRANFV_OPENMP "Build with OpenMP" ON)
 option(GRANFV_TESTS "Build the GoogleTest suite" ON)
