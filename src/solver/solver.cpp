@@ -708,7 +708,13 @@ void Solver<Model>::reconstruct_cells() {
 
 template <class Model>
 double Solver<Model>::compute_fluxes() {
-  const int ngp = ngp_;
+  return ngp_ == 1 ? compute_fluxes_at<1>() : compute_fluxes_at<2>();
+}
+
+template <class Model>
+template <int NGP>
+double Solver<Model>::compute_fluxes_at() {
+  constexpr int ngp = NGP;
   double dt = INFINITY;
   const int na = static_cast<int>(active_edges_.size());
 #pragma omp parallel for schedule(static) reduction(min : dt)
@@ -728,7 +734,11 @@ double Solver<Model>::compute_fluxes() {
       }
       double Hg[NC];
       speed = std::max(speed, central_upwind_flux(model_, PL, PR, nx, ny, gp_cos_[e * ngp + g], options_.rest_preserving, Hg));
-      for (int v = 0; v < NC; ++v) H[v] += gauss_w_[g] * Hg[v];
+      if constexpr (NGP == 1) {
+        for (int v = 0; v < NC; ++v) H[v] = Hg[v];
+      } else {
+        for (int v = 0; v < NC; ++v) H[v] += gauss_w_[g] * Hg[v];
+      }
     }
     if constexpr (Model::fraction_component >= 0) {
       // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor cell's

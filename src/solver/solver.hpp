@@ -106,7 +106,9 @@ class Solver {
   void reconstruct();
   template <int NGP, bool SECOND, Limiter LIMITER>
   void reconstruct_cells();
-  double compute_fluxes();
+  double compute_fluxes();  // returns the step the edges allow
+  template <int NGP>
+  double compute_fluxes_at();
   void compute_drain_factors(const double* U, double dt);
   // returns the area integral of the implicit change of the transported fraction
   double update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
