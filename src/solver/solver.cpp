@@ -618,18 +618,16 @@ void Solver<Model>::reconstruct_cells() {
             for (int v = 1; v < NP; ++v) d[m][v - first_lane] = G[v] - P[v];
           }
         }
-        Lanes& gx = grad_x;
-        Lanes& gy = grad_y;
         if constexpr (LIMITER == Limiter::minmod) {
           for (int v = 0; v < 4; ++v) {
             const double df[3] = {d[0][v], d[1][v], d[2][v]};
-            minmod_gradient(planes_[c], df, gx[v], gy[v]);
+            minmod_gradient(planes_[c], df, grad_x[v], grad_y[v]);
           }
         } else {
-          least_squares_gradients(least_squares_[c], d, gx, gy);
+          least_squares_gradients(least_squares_[c], d, grad_x, grad_y);
         }
-        if constexpr (LIMITER != Limiter::none) clip_gradients<NPTS>(d, px, py, gx, gy);
-        g0x = gx[surface], g0y = gy[surface];
+        if constexpr (LIMITER != Limiter::none) clip_gradients<NPTS>(d, px, py, grad_x, grad_y);
+        g0x = grad_x[surface], g0y = grad_y[surface];
       }
       // depths at the vertices; where the surface would fall below the bed, move the plane so the
       // vertex depths stay >= 0 with the same mean (positivity, Bryson et al. 2011 sect. 2.2)

@@ -165,9 +165,9 @@ class Solver {
   static constexpr int NQ = NP + has_fraction;      // an edge point's record: primitives, [Y]
   AlignedVector<double> cell_, next_;
   bool primitives_current_ = false;          // cell_ holds the primitives of U_
-  AlignedVector<double> pts_;                   // reconstructed primitives at edge points: ((e*2+side)*ngp+g)*NQ+v
+  AlignedVector<double> pts_;                 // reconstructed primitives at edge points: ((e*2+side)*ngp+g)*NQ+v
   std::vector<double> bed_source_;            // per cell: x, y (well-balanced -weight grad b)
-  AlignedVector<double> flux_;                  // per edge: NC components (per unit length)
+  AlignedVector<double> flux_;                // per edge: NC components (per unit length)
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
   std::vector<int> boundary_edges_;
   // the active set (SPEC §4), built once per step: the cells within one neighbour per stage of a
