@@ -161,7 +161,9 @@ class Solver {
   // a transported mass fraction (the mixture's): its cell value Y = U[f] / U[0] travels with the
   // primitives, last, so the flux finds the donor's beside the reconstructed states
   static constexpr bool has_fraction = Model::fraction_component >= 0;
-  static constexpr int NS = NP + 1 + has_fraction;  // primitives, surface, [Y]
+  // primitives, surface, [Y], padded to 4 or 8 entries: a record never straddles two cache
+  // lines, so a neighbour's gather reads one
+  static constexpr int NS = NP + 1 + has_fraction <= 4 ? 4 : 8;
   static constexpr int NQ = NP + has_fraction;      // an edge point's record: primitives, [Y]
   AlignedVector<double> cell_, next_;
   bool primitives_current_ = false;          // cell_ holds the primitives of U_
