@@ -1,24 +1,24 @@
 // Coulomb friction as an implicit projection (Mangeney-Castelnau et al. 2003; SPEC §4): with the
 // tentative momentum q* and the friction impulse P = tau mu N per unit area, q = 0 if |q*| <= P,
-// else q* (1 - P/|q*|). It never reverses nor starts motion. Shared by the models.
+// else q* (1 - P/|q*|). It never reverses nor starts motion. Shared by the models; T is double or
+// a Batch of cells (common/batch.hpp).
 #pragma once
-#include <cmath>
+#include "common/batch.hpp"
 
 namespace granfv {
 
 // q: |(qx, qy)|, where the caller has it
-inline void coulomb_projection(double& qx, double& qy, double q, double impulse) {
-  if (q <= impulse) {
-    qx = qy = 0.0;
-  } else {
-    const double f = 1.0 - impulse / q;
-    qx *= f;
-    qy *= f;
-  }
+template <class T>
+inline void coulomb_projection(T& qx, T& qy, T q, T impulse) {
+  const auto stops = q <= impulse;
+  const T f = 1.0 - impulse / q;
+  qx = stops ? 0.0 : qx * f;
+  qy = stops ? 0.0 : qy * f;
 }
 
-inline void coulomb_projection(double& qx, double& qy, double impulse) {
-  coulomb_projection(qx, qy, std::sqrt(qx * qx + qy * qy), impulse);
+template <class T>
+inline void coulomb_projection(T& qx, T& qy, T impulse) {
+  coulomb_projection(qx, qy, lanes::sqrt(qx * qx + qy * qy), impulse);
 }
 
 }  // namespace granfv

@@ -41,6 +41,9 @@ struct DryModel {
   // A state at rest keeps its mass (no explicit mass source) and stays at rest (implicit_step):
   // so a film the scheme holds still, with no mass flux, does not change (the active set skips it).
   static constexpr bool rest_is_steady = true;
+  // cells per call of implicit_step in the solver: one (a square root and a division do not pay
+  // for gathering a batch's lanes)
+  static constexpr int implicit_step_lanes = 1;
   // model fields for the outputs: none beyond h and the velocity
   static constexpr int n_outputs = 0;
   static constexpr std::array<const char*, 0> output_names{};
@@ -83,15 +86,20 @@ struct DryModel {
   }
 
   // Implicit part over dt: Coulomb friction as a projection. With the tentative momentum q* and
-  // the impulse P = dt tan(delta) N: q = 0 if |q*| <= P, else q* (1 - P/|q*|).
+  // the impulse P = dt tan(delta) N: q = 0 if |q*| <= P, else q* (1 - P/|q*|). T: double, or a
+  // Batch of cells (the solver's; common/batch.hpp).
+  template <class T>
+  void implicit_step(T* U, T u, T cos_zeta, T kappa, double dt) const {
+    const T h = U[H];
+    const T normal = lanes::max(0.0, h * (param.gravity * cos_zeta + kappa * u * u));
+    T qx = U[HU], qy = U[HV];
+    coulomb_projection(qx, qy, dt * tan_delta * normal);
+    const auto empty = h <= 0.0;
+    U[HU] = empty ? 0.0 : qx;
+    U[HV] = empty ? 0.0 : qy;
+  }
   void implicit_step(double* U, double u, const SlopeGeometry& s, double dt) const {
-    const double h = U[H];
-    if (h <= 0.0) {
-      U[HU] = U[HV] = 0.0;
-      return;
-    }
-    const double normal = std::max(0.0, h * (param.gravity * s.cos_zeta + s.kappa * u * u));
-    coulomb_projection(U[HU], U[HV], dt * tan_delta * normal);
+    implicit_step<double>(U, u, s.cos_zeta, s.kappa, dt);
   }
 };
 

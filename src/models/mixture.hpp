@@ -26,9 +26,11 @@
 
 namespace granfv {
 
-struct MixtureClosure {  // the coupled basal closure at one state
-  double shear_rate = 0, tan_psi = 0, phi_eq = 0, effective_stress = 0, pore_pressure = 0, friction = 0;
+template <class T>
+struct BasicMixtureClosure {  // the coupled basal closure at one state (T: double or a Batch)
+  T shear_rate{}, tan_psi{}, phi_eq{}, effective_stress{}, pore_pressure{}, friction{};
 };
+using MixtureClosure = BasicMixtureClosure<double>;
 
 struct MixtureModel {
   static constexpr int n_cons = 4;  // m, m_s, m u, m v
@@ -43,6 +45,9 @@ struct MixtureModel {
   // dilatancy without speed) and the momentum stays zero: a film held still with no mass flux
   // does not change (the active set skips it).
   static constexpr bool rest_is_steady = true;
+  // cells per call of implicit_step in the solver: its chains of divisions and square roots
+  // run in vector lanes (common/batch.hpp)
+  static constexpr int implicit_step_lanes = batch_width;
 
   struct Parameters {
     double gravity = 9.81;
@@ -74,10 +79,14 @@ struct MixtureModel {
         viscosity_over_twice_permeability(p.fluid_viscosity / (2.0 * p.permeability)) {}
   static constexpr double max_friction_angle = 89.0 * M_PI / 180.0;
 
-  double density(double phi) const { return param.solid_density * phi + param.fluid_density * (1.0 - phi); }
+  template <class T>
+  T density(T phi) const {
+    return param.solid_density * phi + param.fluid_density * (1.0 - phi);
+  }
 
-  double depth(const double* U) const {
-    const double fluid = U[M] - U[MS];
+  template <class T>
+  T depth(const T* U) const {
+    const T fluid = U[M] - U[MS];
     return U[MS] * inverse_solid_density + (fluid > 0.0 ? fluid * inverse_fluid_density : 0.0);
   }
   double inertial_mass(const double* U) const { return U[M]; }
@@ -119,82 +128,88 @@ struct MixtureModel {
     S[MU] = param.gravity * s.sin_zeta * U[M];
   }
 
-  // The coupled closure for depth h, speed |u|, solid fraction phi (SPEC §3.2).
-  MixtureClosure closure(double h, double speed, double phi, double cos_zeta) const {
-    MixtureClosure c;
-    if (!(h > 0.0)) return c;
+  // The coupled closure for depth h, speed |u|, solid fraction phi (SPEC §3.2). T: double, or a
+  // Batch of cells (every branch is computed and selected lane by lane).
+  template <class T>
+  BasicMixtureClosure<T> closure(T h, T speed, T phi, T cos_zeta) const {
     const auto& p = param;
-    const double rho = density(phi);
-    const double g_c = p.gravity * cos_zeta;
-    c.shear_rate = 3.0 * speed / h;
-    const double A = (rho - p.fluid_density) * g_c * h;
-    const double E = viscosity_over_twice_permeability * h * h * c.shear_rate;  // mu_f h² gdot / (2 k)
-    const double D = p.dilatancy_k1 * (phi - p.critical_solid_fraction);
-    const double K = p.dilatancy_k1 * p.dilatancy_k2 * p.fluid_viscosity * c.shear_rate;
+    const T rho = density(phi);
+    const T g_c = p.gravity * cos_zeta;
+    const T shear_rate = 3.0 * speed / h;
+    const T A = (rho - p.fluid_density) * g_c * h;
+    const T E = viscosity_over_twice_permeability * h * h * shear_rate;  // mu_f h² gdot / (2 k)
+    const T D = p.dilatancy_k1 * (phi - p.critical_solid_fraction);
+    const T K = p.dilatancy_k1 * p.dilatancy_k2 * p.fluid_viscosity * shear_rate;
     // T = tan psi: E T² + (A - D E) T - (D A + K) = 0, root with sigma_e = A + E T >= 0; the
     // discriminant (A + D E)² + 4 E K is never negative and the larger root is that one.
-    const double b = A - D * E, q = D * A + K;
-    if (E <= 1e-300 * std::max(1.0, std::abs(b))) {  // at rest: linear
-      c.tan_psi = A > 0.0 ? q / A : 0.0;
-      c.effective_stress = std::max(0.0, A);
-    } else {
-      const double s = A + D * E;
-      const double root = std::sqrt(s * s + 4.0 * E * K);
-      // larger root of E T² + b T - q = 0 without cancellation
-      c.tan_psi = b >= 0.0 ? (b + root > 0.0 ? 2.0 * q / (b + root) : 0.0) : (root - b) / (2.0 * E);
-      // sigma_e = (s + root)/2, without cancellation when s < 0
-      c.effective_stress = s >= 0.0 ? 0.5 * (s + root) : (root > -s ? 2.0 * E * K / (root - s) : 0.0);
-    }
-    c.pore_pressure = rho * g_c * h - c.effective_stress;
-    c.phi_eq = c.effective_stress > 0.0 ? p.critical_solid_fraction - p.dilatancy_k2 * p.fluid_viscosity * c.shear_rate / c.effective_stress
-                                        : (K > 0.0 ? -INFINITY : p.critical_solid_fraction);
+    const T b = A - D * E, q = D * A + K;
+    const T s = A + D * E;
+    const T root = lanes::sqrt(s * s + 4.0 * E * K);
+    // larger root of E T² + b T - q = 0 without cancellation
+    const T tan_psi_quadratic = b >= 0.0 ? (b + root > 0.0 ? 2.0 * q / (b + root) : 0.0) : (root - b) / (2.0 * E);
+    // sigma_e = (s + root)/2, without cancellation when s < 0
+    const T stress_quadratic = s >= 0.0 ? 0.5 * (s + root) : (root > -s ? 2.0 * E * K / (root - s) : 0.0);
+    const auto at_rest = E <= 1e-300 * lanes::max(1.0, lanes::abs(b));  // linear
+    const T tan_psi = at_rest ? (A > 0.0 ? q / A : 0.0) : tan_psi_quadratic;
+    const T effective_stress = at_rest ? lanes::max(0.0, A) : stress_quadratic;
+    const T phi_eq = effective_stress > 0.0 ? p.critical_solid_fraction - p.dilatancy_k2 * p.fluid_viscosity * shear_rate / effective_stress
+                                            : (K > 0.0 ? -INFINITY : p.critical_solid_fraction);
     // mu_s = tan(delta + psi) with delta + psi clamped to [0, 89 deg]:
     // (tan delta + tan psi) / (1 - tan delta tan psi) inside, as atan and tan would give
-    if (c.tan_psi <= -tan_delta)
-      c.friction = 0.0;
-    else if (c.tan_psi >= tan_limit)
-      c.friction = tan_max;
-    else
-      c.friction = (tan_delta + c.tan_psi) / (1.0 - tan_delta * c.tan_psi);
+    const T friction = tan_psi <= -tan_delta ? 0.0 : (tan_psi >= tan_limit ? tan_max : (tan_delta + tan_psi) / (1.0 - tan_delta * tan_psi));
+    // no material: every field 0
+    const auto wet = h > 0.0;
+    BasicMixtureClosure<T> c;
+    c.shear_rate = wet ? shear_rate : 0.0;
+    c.tan_psi = wet ? tan_psi : 0.0;
+    c.effective_stress = wet ? effective_stress : 0.0;
+    c.pore_pressure = wet ? rho * g_c * h - effective_stress : 0.0;
+    c.phi_eq = wet ? phi_eq : 0.0;
+    c.friction = wet ? friction : 0.0;
     return c;
   }
 
   // Implicit step over tau: the dilatancy source on m_s (relaxing phi towards phi_eq, never
   // past it, and within (0, 1)), the linear drag k_fb (1 - phi) u (implicit), then Coulomb
   // friction as the projection q = 0 if |q*| <= tau mu_s N, else q* (1 - tau mu_s N / |q*|).
-  void implicit_step(double* U, double, const SlopeGeometry& s, double tau) const {
-    const double m = U[M];
-    if (!(m > 0.0)) {
-      U[MU] = U[MV] = 0.0;
-      return;
-    }
-    const double h = depth(U);
-    const double phi = std::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0);
-    const double inverse_m = 1.0 / m;
+  // T: double, or a Batch of cells (the solver's; common/batch.hpp).
+  template <class T>
+  void implicit_step(T* U, T, T cos_zeta, T kappa, double tau) const {
+    const T m = U[M];
+    const T h = depth(U);
+    const T phi = lanes::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0);
+    const T inverse_m = 1.0 / m;
     // |q| once, beside the division: the speed and, after the drag, the Coulomb projection use it
-    const double momentum = std::sqrt(U[MU] * U[MU] + U[MV] * U[MV]);
-    const double u = U[MU] * inverse_m, speed = momentum * inverse_m;
-    const MixtureClosure c = closure(h, speed, phi, s.cos_zeta);
-    // dilatancy: d m_s/dt = -(rho_s rho_f~ / rho) 3 |u| tan psi
-    if (param.dilatancy_k1 != 0.0 && speed > 0.0) {
-      const double rho = density(phi);
-      const double rate = -(param.solid_density * phi * param.fluid_density / rho) * 3.0 * speed * c.tan_psi;
-      double ms = U[MS] + tau * rate;
-      double phi_new = solid_fraction(m, ms);
-      const double target = std::clamp(c.phi_eq, 1e-3, 1.0 - 1e-3);
-      if ((c.tan_psi > 0.0 && phi_new < target) || (c.tan_psi < 0.0 && phi_new > target)) phi_new = target;
-      phi_new = std::clamp(phi_new, 1e-3, 1.0 - 1e-3);
-      if ((c.tan_psi > 0.0 && phi_new > phi) || (c.tan_psi < 0.0 && phi_new < phi)) phi_new = phi;  // never the wrong way
-      ms = m * param.solid_density * phi_new / density(phi_new);
-      U[MS] = ms;
+    const T momentum = lanes::sqrt(U[MU] * U[MU] + U[MV] * U[MV]);
+    const T u = U[MU] * inverse_m, speed = momentum * inverse_m;
+    const BasicMixtureClosure<T> c = closure(h, speed, phi, cos_zeta);
+    T ms = U[MS];
+    if (param.dilatancy_k1 != 0.0) {
+      // dilatancy: d m_s/dt = -(rho_s rho_f~ / rho) 3 |u| tan psi
+      const T rho = density(phi);
+      const T rate = -(param.solid_density * phi * param.fluid_density / rho) * 3.0 * speed * c.tan_psi;
+      T phi_new = solid_fraction(m, U[MS] + tau * rate);
+      const T target = lanes::clamp(c.phi_eq, 1e-3, 1.0 - 1e-3);
+      const auto dilating = c.tan_psi > 0.0, contracting = c.tan_psi < 0.0;
+      phi_new = (dilating & (phi_new < target)) | (contracting & (phi_new > target)) ? target : phi_new;
+      phi_new = lanes::clamp(phi_new, 1e-3, 1.0 - 1e-3);
+      phi_new = (dilating & (phi_new > phi)) | (contracting & (phi_new < phi)) ? phi : phi_new;  // never the wrong way
+      ms = speed > 0.0 ? m * param.solid_density * phi_new / density(phi_new) : ms;
     }
     // drag, implicit: q = q* / (1 + tau k_fb (1 - phi) / m)
-    const double drag = 1.0 / (1.0 + tau * param.drag_coefficient * (1.0 - phi) * inverse_m);
-    U[MU] *= drag;
-    U[MV] *= drag;
+    const T drag = 1.0 / (1.0 + tau * param.drag_coefficient * (1.0 - phi) * inverse_m);
+    T qx = U[MU] * drag, qy = U[MV] * drag;
     // Coulomb friction
-    const double normal = std::max(0.0, c.effective_stress + (param.solid_density - param.fluid_density) * s.kappa * h * phi * u * u);
-    coulomb_projection(U[MU], U[MV], drag * momentum, tau * c.friction * normal);
+    const T normal = lanes::max(0.0, c.effective_stress + (param.solid_density - param.fluid_density) * kappa * h * phi * u * u);
+    coulomb_projection(qx, qy, drag * momentum, tau * c.friction * normal);
+    // no material: no momentum
+    const auto wet = m > 0.0;
+    U[MS] = wet ? ms : U[MS];
+    U[MU] = wet ? qx : 0.0;
+    U[MV] = wet ? qy : 0.0;
+  }
+  void implicit_step(double* U, double u, const SlopeGeometry& s, double tau) const {
+    implicit_step<double>(U, u, s.cos_zeta, s.kappa, tau);
   }
 
   // model fields for the outputs (SPEC §3.2): lambda = p_bed / (rho g h c) (0: depleted pore
@@ -213,9 +228,10 @@ struct MixtureModel {
   }
 
   // phi from the mixture mass m and the solid mass m_s: phi = m_s / (rho_s~ h).
-  double solid_fraction(double m, double ms) const {
-    const double fluid = std::max(0.0, m - ms);
-    const double h = ms * inverse_solid_density + fluid * inverse_fluid_density;
+  template <class T>
+  T solid_fraction(T m, T ms) const {
+    const T fluid = lanes::max(0.0, m - ms);
+    const T h = ms * inverse_solid_density + fluid * inverse_fluid_density;
     return h > 0.0 ? ms / (param.solid_density * h) : 0.0;
   }
 };

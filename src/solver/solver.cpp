@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "common/batch.hpp"
 #include "common/error.hpp"
 #include "models/dry.hpp"
 #include "models/mixture.hpp"
@@ -819,77 +820,128 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
 }
 
 template <class Model>
+inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc,
+                                          double& u, double& h) const {
+  const int n = mesh_.n_cells;
+  const int c = active_cells_[k];
+  const int na = static_cast<int>(active_cells_.size());
+  const bool draining = options_.draining;
+  if (draining && k + prefetch_distance < na) {  // the neighbours' draining factors, early
+    const CellFaces& later = faces_[active_cells_[k + prefetch_distance]];
+    for (int m = 0; m < 3; ++m)
+      if (later.nb[m] >= 0) __builtin_prefetch(&drain_[later.nb[m]]);
+  }
+  const CellFaces& faces = faces_[c];
+  double acc[NC] = {};
+  for (int i = 0; i < 3; ++i) {
+    const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+    double f = faces.signed_len[i];
+    if (draining) {  // the donor: the left cell when the flux is positive (selected, not branched on)
+      const int outside = faces.nb[i] >= 0 ? faces.nb[i] : n;
+      const int donor = (H[0] > 0.0) == (f > 0.0) ? c : outside;
+      f *= drain_[donor];
+    }
+    for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
+  }
+  double Ue[NC], S[NC];
+  load<NC>(Ustage, c, n, Ue);
+  model_.explicit_source(Ue, slope_[c], S);
+  for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
+  Ue[Model::momentum_x] += dt * bed_source_[2 * c];
+  Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
+  // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
+  if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
+  // the stage's output, a convex combination with the step's start (SSP)
+  if (a0 == 0.0) {  // the first stage: the state is the Euler step's (= 0 U0 + 1 Ue, but for the sign of a zero)
+    for (int v = 0; v < NC; ++v) Uc[v] = Ue[v];
+  } else {
+    for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+  }
+  // what the implicit part needs
+  h = model_.depth(Uc);
+  const double M = model_.inertial_mass(Uc);
+  u = 0.0;
+  if (h > 0.0 && M > 0.0) {
+    if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
+      Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
+    } else {
+      const double factor = velocity_factor(h, M);
+      u = Uc[Model::momentum_x] * factor;
+      if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
+        Uc[Model::momentum_y] *= factor * M;
+        Uc[Model::momentum_x] = M * u;
+      }
+    }
+  }
+}
+
+template <class Model>
+inline bool Solver<Model>::finish_cell(int c, double* Uc, double depth_before, double* Uout) {
+  const int n = mesh_.n_cells;
+  if (depth_before >= options_.dry_depth && depth_before < options_.speed_limit_depth) limit_thin_speed(c, Uc);
+  bool good = Uc[0] >= 0.0;
+  for (int v = 0; v < NC; ++v) {
+    Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
+    good = good && std::isfinite(Uc[v]);
+  }
+  cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);  // the next stage's
+  return good;
+}
+
+template <class Model>
 double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
   const int n = mesh_.n_cells;
-  const bool draining = options_.draining;
   constexpr int frac = Model::fraction_component >= 0 ? Model::fraction_component : 0;
   bool bad = false;
   double source = 0.0;
   const int na = static_cast<int>(active_cells_.size());
+  // The implicit part (friction, drag: models) acts on the stage's output, over the weight
+  // tau = (1 - a0) dt this stage carries: then a state whose driving stress stays below the
+  // Coulomb bound comes exactly to rest, which a projection of E(U) alone, averaged with U0,
+  // never reaches.
+  const double tau = (1.0 - a0) * dt;
+  constexpr int W = Model::implicit_step_lanes;
+  if constexpr (W == 1) {
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
-  for (int k = 0; k < na; ++k) {
-    const int c = active_cells_[k];
-    if (draining && k + prefetch_distance < na) {  // the neighbours' draining factors, early
-      const CellFaces& later = faces_[active_cells_[k + prefetch_distance]];
-      for (int m = 0; m < 3; ++m)
-        if (later.nb[m] >= 0) __builtin_prefetch(&drain_[later.nb[m]]);
-    }
-    const CellFaces& faces = faces_[c];
-    double acc[NC] = {};
-    for (int i = 0; i < 3; ++i) {
-      const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
-      double f = faces.signed_len[i];
-      if (draining) {  // the donor: the left cell when the flux is positive (selected, not branched on)
-        const int outside = faces.nb[i] >= 0 ? faces.nb[i] : n;
-        const int donor = (H[0] > 0.0) == (f > 0.0) ? c : outside;
-        f *= drain_[donor];
-      }
-      for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
-    }
-    double Ue[NC], S[NC];
-    load<NC>(Ustage, c, n, Ue);
-    model_.explicit_source(Ue, slope_[c], S);
-    for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
-    Ue[Model::momentum_x] += dt * bed_source_[2 * c];
-    Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
-    // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
-    if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
-    // the stage's output, a convex combination with the step's start (SSP)
-    double Uc[NC];
-    if (a0 == 0.0) {  // the first stage: the state is the Euler step's (= 0 U0 + 1 Ue, but for the sign of a zero)
-      for (int v = 0; v < NC; ++v) Uc[v] = Ue[v];
-    } else {
-      for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
-    }
-    // implicit part (friction, drag: models) on the stage's output, over the weight (1 - a0) dt
-    // this stage carries: then a state whose driving stress stays below the Coulomb bound comes
-    // exactly to rest, which a projection of E(U) alone, averaged with U0, never reaches.
-    {
-      const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
-      double u = 0.0;
-      if (h > 0.0 && M > 0.0) {
-        if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
-          Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
-        } else {
-          const double factor = velocity_factor(h, M);
-          u = Uc[Model::momentum_x] * factor;
-          if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
-            Uc[Model::momentum_y] *= factor * M;
-            Uc[Model::momentum_x] = M * u;
-          }
-        }
-      }
+    for (int k = 0; k < na; ++k) {
+      const int c = active_cells_[k];
+      double Uc[NC], u, h;
+      explicit_stage(k, Ustage, U0, a0, dt, Uc, u, h);
       const double before = Uc[frac];
-      model_.implicit_step(Uc, u, slope_[c], (1.0 - a0) * dt);
-      if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - before) * faces.area;
-      if (h >= options_.dry_depth && h < options_.speed_limit_depth) limit_thin_speed(c, Uc);
+      model_.implicit_step(Uc, u, slope_[c].cos_zeta, slope_[c].kappa, tau);
+      if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - before) * faces_[c].area;
+      if (!finish_cell(c, Uc, h, Uout)) bad = true;
     }
-    for (int v = 0; v < NC; ++v) {
-      Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
-      if (!std::isfinite(Uc[v])) bad = true;
+  } else {
+    // The cells go in batches of W, in the active list's order: the explicit stage cell by
+    // cell, the implicit step for the whole batch in vector lanes, then the rest cell by cell.
+    // Lanes past the list's end hold no material and are dropped.
+    using CellLanes = LanesOf<W>;  // one lane per cell of a batch
+    const int n_batches = (na + W - 1) / W;
+#pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
+    for (int j = 0; j < n_batches; ++j) {
+      const int first = j * W, count = std::min(W, na - first);
+      CellLanes Ub[NC] = {}, ub = {}, cos_zeta = {}, kappa = {};
+      double depth_before[W];
+      for (int l = 0; l < count; ++l) {
+        const int c = active_cells_[first + l];
+        double Uc[NC], u;
+        explicit_stage(first + l, Ustage, U0, a0, dt, Uc, u, depth_before[l]);
+        for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, Uc[v]);
+        lanes::set(ub, l, u);
+        lanes::set(cos_zeta, l, slope_[c].cos_zeta);
+        lanes::set(kappa, l, slope_[c].kappa);
+      }
+      const CellLanes before = Ub[frac];
+      model_.implicit_step(Ub, ub, cos_zeta, kappa, tau);
+      for (int l = 0; l < count; ++l) {
+        const int c = active_cells_[first + l];
+        double Uc[NC];
+        for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
+        if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - lanes::get(before, l)) * faces_[c].area;
+        if (!finish_cell(c, Uc, depth_before[l], Uout)) bad = true;
+      }
     }
-    if (Uc[0] < 0.0) bad = true;
-    cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);  // the next stage's
   }
   cell_.swap(next_);
   if (bad) {

@@ -110,6 +110,13 @@ class Solver {
   template <int NGP>
   double compute_fluxes_at();
   void compute_drain_factors(const double* U, double dt);
+  // A stage's update of active cell k before its implicit part: Uc, and the velocity u and the
+  // depth h that part reads.
+  void explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc, double& u,
+                      double& h) const;
+  // After the implicit part: the thin cells' speed limit, the store into Uout, the next stage's
+  // primitives; false where the state is not finite or negative in depth.
+  bool finish_cell(int c, double* Uc, double depth_before, double* Uout);
   // returns the area integral of the implicit change of the transported fraction
   double update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
   void ghost(const double* P, int e, double* G) const;

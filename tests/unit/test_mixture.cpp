@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <numeric>
 #include <random>
+#include <vector>
 
 #include "models/mixture.hpp"
 #include "scheme/central_upwind.hpp"
@@ -142,4 +145,63 @@ TEST(MixtureClosure, FrictionIsTanOfDeltaPlusPsiClampedToZeroAnd89Degrees) {
   }
   EXPECT_GT(low, 0);   // both clamps were reached
   EXPECT_GT(high, 0);
+}
+
+// The solver runs the mixture's implicit step on batches of cells in vector lanes
+// (implicit_step_lanes). Each lane must give the one-cell step (to round-off: the compiler may
+// fuse a multiply and an add differently in the two), and a cell's bits must not depend on its
+// lane nor on what the other lanes hold: the active set and the thread split place cells in
+// different lanes.
+TEST(MixtureModel, BatchedImplicitStepIsTheOneCellStepInEveryLane) {
+  static_assert(MixtureModel::implicit_step_lanes == batch_width);
+  const MixtureModel model(table1(2.0, 0.5));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  constexpr int n = 4096;
+  std::vector<std::array<double, 4>> states(n);
+  std::vector<std::array<double, 3>> extra(n);  // u, cos zeta, kappa
+  for (int i = 0; i < n; ++i) {
+    const double kind = unit(rng);
+    double P[4] = {kind < 0.1 ? 0.0 : (kind < 0.2 ? 1e-5 * unit(rng) : 0.3 * unit(rng)), 6 * (unit(rng) - 0.5),
+                   6 * (unit(rng) - 0.5), 0.35 + 0.4 * unit(rng)};
+    if (kind > 0.9) P[1] = P[2] = 0.0;  // at rest
+    model.conserved(P, states[i].data());
+    extra[i] = {P[1], 0.6 + 0.4 * unit(rng), 0.5 * (unit(rng) - 0.5)};
+  }
+  const double tau = 2e-3;
+  auto batched = [&](const std::vector<int>& order) {  // cells in this order, 8 to a batch
+    std::vector<std::array<double, 4>> out(n);
+    for (int first = 0; first < n; first += batch_width) {
+      Batch U[4], u, cos_zeta, kappa;
+      for (int l = 0; l < batch_width; ++l) {
+        const int i = order[first + l];
+        for (int v = 0; v < 4; ++v) U[v][l] = states[i][v];
+        u[l] = extra[i][0], cos_zeta[l] = extra[i][1], kappa[l] = extra[i][2];
+      }
+      model.implicit_step(U, u, cos_zeta, kappa, tau);
+      for (int l = 0; l < batch_width; ++l)
+        for (int v = 0; v < 4; ++v) out[order[first + l]][v] = U[v][l];
+    }
+    return out;
+  };
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  const auto in_order = batched(order);
+  std::shuffle(order.begin(), order.end(), rng);
+  const auto shuffled = batched(order);
+  int moved = 0, stopped = 0, dilated = 0;
+  for (int i = 0; i < n; ++i) {
+    double U[4];
+    std::copy(states[i].begin(), states[i].end(), U);
+    model.implicit_step(U, extra[i][0], SlopeGeometry{0.5, extra[i][1], extra[i][2]}, tau);
+    for (int v = 0; v < 4; ++v) {
+      ASSERT_EQ(std::memcmp(&in_order[i][v], &shuffled[i][v], sizeof(double)), 0) << i << " " << v;
+      ASSERT_NEAR(in_order[i][v], U[v], 1e-13 * (std::abs(U[v]) + std::abs(states[i][v]))) << i << " " << v;
+    }
+    moved += U[2] != 0.0, stopped += U[2] == 0.0 && states[i][2] != 0.0, dilated += U[1] != states[i][1];
+  }
+  // every branch of the step was taken
+  EXPECT_GT(moved, n / 4);
+  EXPECT_GT(stopped, 10);
+  EXPECT_GT(dilated, n / 4);
 }
