@@ -31,11 +31,17 @@ struct DryModel {
   explicit DryModel(Parameters p) : param(p), tan_delta(std::tan(p.basal_friction_angle)) {}
 
   // Depth of a conserved state.
-  static double depth(const double* U) { return U[H]; }
+  template <class T>  // T: double or a Batch of cells
+  static T depth(const T* U) {
+    return U[H];
+  }
   // Momentum components of a conserved state and their coefficient: q = mass_density * h * u.
   static constexpr int momentum_x = HU, momentum_y = HV;
   // Mass per unit area of the momentum equations (h for the dry model: densities cancel).
-  static double inertial_mass(const double* U) { return U[H]; }
+  template <class T>
+  static T inertial_mass(const T* U) {
+    return U[H];
+  }
   static double mass_of_prim(const double* P) { return P[0]; }
   static constexpr int fraction_component = -1;  // no transported mass fraction
   // A state at rest keeps its mass (no explicit mass source) and stays at rest (implicit_step):
@@ -56,7 +62,8 @@ struct DryModel {
     U[HV] = P[0] * P[2];
   }
   // conserved -> primitive with the given velocities (the scheme desingularises them)
-  static void primitive(const double* U, double u, double v, double* P) {
+  template <class T>
+  static void primitive(const T* U, T u, T v, T* P) {
     P[0] = U[H];
     P[1] = u;
     P[2] = v;

@@ -89,7 +89,10 @@ struct MixtureModel {
     const T fluid = U[M] - U[MS];
     return U[MS] * inverse_solid_density + (fluid > 0.0 ? fluid * inverse_fluid_density : 0.0);
   }
-  double inertial_mass(const double* U) const { return U[M]; }
+  template <class T>
+  static T inertial_mass(const T* U) {
+    return U[M];
+  }
   double mass_of_prim(const double* P) const { return density(P[3]) * P[0]; }
 
   void conserved(const double* P, double* U) const {
@@ -99,12 +102,13 @@ struct MixtureModel {
     U[MU] = m * P[1];
     U[MV] = m * P[2];
   }
-  void primitive(const double* U, double u, double v, double* P) const {
-    const double h = depth(U);
+  template <class T>  // T: double or a Batch of cells
+  void primitive(const T* U, T u, T v, T* P) const {
+    const T h = depth(U);
     P[0] = h;
     P[1] = u;
     P[2] = v;
-    P[3] = h > 0.0 ? std::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0) : 0.0;
+    P[3] = h > 0.0 ? lanes::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0) : 0.0;
   }
 
   double pressure(const double* P, double cos_zeta) const {

@@ -420,10 +420,11 @@ void Solver<Model>::set_primitive(int c, const double* P) {
 }
 
 template <class Model>
-double Solver<Model>::velocity_factor(double h, double M) const {
+template <class T>
+T Solver<Model>::velocity_factor(T h, T M) const {
   // u = q * factor: 1/M where h^4 >= eps^4, else sqrt(2) h (h/M) / sqrt(h^4 + eps^4)
-  const double h4 = h * h * h * h;
-  return h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / std::sqrt(h4 + eps4_);
+  const T h4 = h * h * h * h;
+  return h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / lanes::sqrt(h4 + eps4_);
 }
 
 template <class Model>
@@ -442,20 +443,22 @@ void Solver<Model>::stale_primitive(int c, double* P) const {
 }
 
 template <class Model>
-[[gnu::noinline]] void Solver<Model>::cell_primitives(int c, const double* Uc, double* out) const {
+template <class T>
+inline void Solver<Model>::lane_primitives(const T* U, T* P, T& Y) const {
   // Desingularised velocity (Kurganov & Petrova 2007, eq. 2.17): u = sqrt(2) h q / sqrt(h^4 +
   // max(h^4, eps^4)), written for q = M u with the inertial mass M (h dry, rho h mixture).
-  const double h = model_.depth(Uc), M = model_.inertial_mass(Uc);
-  double u = 0.0, v = 0.0;
-  if (const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y]; h > 0.0 && M > 0.0 && (qx != 0.0 || qy != 0.0)) {
-    const double f = velocity_factor(h, M);  // (at rest: no division)
-    u = qx * f, v = qy * f;
-  }
-  double P[NP];
-  model_.primitive(Uc, u, v, P);
-  if (!(P[0] > 0.0)) {
-    for (int k = 0; k < NP; ++k) P[k] = 0.0;
-  }
+  const T h = model_.depth(U), M = model_.inertial_mass(U);
+  const T qx = U[Model::momentum_x], qy = U[Model::momentum_y];
+  const auto moving = (h > 0.0) & (M > 0.0) & ((qx != 0.0) | (qy != 0.0));
+  const T f = moving ? velocity_factor(h, M) : 0.0;  // (a double at rest: no division)
+  model_.primitive(U, moving ? qx * f : 0.0, moving ? qy * f : 0.0, P);
+  const auto wet = P[0] > 0.0;
+  for (int k = 0; k < NP; ++k) P[k] = wet ? P[k] : 0.0;
+  if constexpr (has_fraction) Y = U[0] > 0.0 ? U[Model::fraction_component] / U[0] : 0.0;
+}
+
+template <class Model>
+inline void Solver<Model>::store_primitives(int c, const double* P, double Y, double* out) const {
   for (int k = 0; k < NP; ++k) out[k] = P[k];
   const double depth = P[0];
   const CellBed& bed = bed_[c];
@@ -465,19 +468,40 @@ template <class Model>
   } else {
     out[NP] = bed.bed + depth;
   }
-  if constexpr (has_fraction) out[NP + 1] = Uc[0] > 0.0 ? Uc[Model::fraction_component] / Uc[0] : 0.0;
+  if constexpr (has_fraction) out[NP + 1] = Y;
+}
+
+template <class Model>
+[[gnu::noinline]] void Solver<Model>::cell_primitives(int c, const double* Uc, double* out) const {
+  // the cell in lane 0 of the model's batch: the bits of the batched callers
+  CellLanes Ub[NC] = {}, Pb[NP], Yb{};
+  for (int v = 0; v < NC; ++v) lanes::set(Ub[v], 0, Uc[v]);
+  lane_primitives(Ub, Pb, Yb);
+  double P[NP];
+  for (int k = 0; k < NP; ++k) P[k] = lanes::get(Pb[k], 0);
+  store_primitives(c, P, lanes::get(Yb, 0), out);
 }
 
 template <class Model>
 void Solver<Model>::compute_primitives(const double* U) {
   const int n = mesh_.n_cells;
+  constexpr int W = Model::implicit_step_lanes;
+  const int n_batches = (n + W - 1) / W;
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < n; ++c) {
-    double local[NC];
-    load<NC>(U, c, n, local);
-    double* out = &cell_[static_cast<std::size_t>(c) * NS];
-    cell_primitives(c, local, out);
-    std::copy_n(out, NS, &next_[static_cast<std::size_t>(c) * NS]);
+  for (int j = 0; j < n_batches; ++j) {
+    const int first = j * W, count = std::min(W, n - first);
+    CellLanes Ub[NC] = {}, Pb[NP], Yb{};
+    for (int l = 0; l < count; ++l)
+      for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, U[static_cast<std::size_t>(v) * n + first + l]);
+    lane_primitives(Ub, Pb, Yb);
+    for (int l = 0; l < count; ++l) {
+      const int c = first + l;
+      double P[NP];
+      for (int k = 0; k < NP; ++k) P[k] = lanes::get(Pb[k], l);
+      double* out = &cell_[static_cast<std::size_t>(c) * NS];
+      store_primitives(c, P, lanes::get(Yb, l), out);
+      std::copy_n(out, NS, &next_[static_cast<std::size_t>(c) * NS]);
+    }
   }
   primitives_current_ = true;
 }
@@ -916,7 +940,6 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
     // The cells go in batches of W, in the active list's order: the explicit stage cell by
     // cell, the implicit step for the whole batch in vector lanes, then the rest cell by cell.
     // Lanes past the list's end hold no material and are dropped.
-    using CellLanes = LanesOf<W>;  // one lane per cell of a batch
     const int n_batches = (na + W - 1) / W;
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
     for (int j = 0; j < n_batches; ++j) {
@@ -936,10 +959,27 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       model_.implicit_step(Ub, ub, cos_zeta, kappa, tau);
       for (int l = 0; l < count; ++l) {
         const int c = active_cells_[first + l];
-        double Uc[NC];
-        for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
-        if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - lanes::get(before, l)) * faces_[c].area;
-        if (!finish_cell(c, Uc, depth_before[l], Uout)) bad = true;
+        if constexpr (Model::fraction_component >= 0) source += (lanes::get(Ub[frac], l) - lanes::get(before, l)) * faces_[c].area;
+        if (const double h = depth_before[l]; h >= options_.dry_depth && h < options_.speed_limit_depth) {
+          double Uc[NC];
+          for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
+          limit_thin_speed(c, Uc);
+          for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, Uc[v]);
+        }
+      }
+      CellLanes Pb[NP], Yb{};  // the next stage's primitives
+      lane_primitives(Ub, Pb, Yb);
+      for (int l = 0; l < count; ++l) {
+        const int c = active_cells_[first + l];
+        for (int v = 0; v < NC; ++v) {
+          const double value = lanes::get(Ub[v], l);
+          Uout[static_cast<std::size_t>(v) * n + c] = value;
+          if (!std::isfinite(value)) bad = true;
+        }
+        if (lanes::get(Ub[0], l) < 0.0) bad = true;
+        double P[NP];
+        for (int k = 0; k < NP; ++k) P[k] = lanes::get(Pb[k], l);
+        store_primitives(c, P, lanes::get(Yb, l), &next_[static_cast<std::size_t>(c) * NS]);
       }
     }
   }

@@ -8,6 +8,7 @@
 
 #include "chute/profile.hpp"
 #include "common/aligned.hpp"
+#include "common/batch.hpp"
 #include "mesh/mesh.hpp"
 #include "scheme/limiter.hpp"
 #include "scheme/options.hpp"
@@ -92,15 +93,24 @@ class Solver {
   PhaseTimes times;
 
  private:
-  double velocity_factor(double h, double M) const;  // desingularised 1/M
+  template <class T>
+  T velocity_factor(T h, T M) const;  // desingularised 1/M
   void stale_primitive(int c, double* P) const;      // primitive() from U_
   int stages() const;  // of the time integrator
   // from_outside: the state was set from outside since the last build (every cell may hold
   // material); freeze: leave out films at rest far from moving or thick material (docs/scheme.md)
   void build_active_set(const double* U, bool from_outside, bool freeze);
-  // The primitives of cell c from its conserved state Uc, and (last) the surface level used for
-  // the gradients: the flat rest level where the cell is partially flooded. One out-of-line
-  // function, so every caller gets the same bits.
+  // one lane per cell of the batches the model's implicit step takes (common/batch.hpp)
+  using CellLanes = LanesOf<Model::implicit_step_lanes>;
+  // The primitives of conserved states U (T: double or CellLanes), with desingularised velocities,
+  // and the transported fraction Y. Every caller computes in CellLanes, so a cell gets the
+  // same bits from each (lanes do not mix).
+  template <class T>
+  void lane_primitives(const T* U, T* P, T& Y) const;
+  // A cell's record: the primitives, the surface level used for the gradients (the flat rest
+  // level where the cell is partially flooded), [Y].
+  void store_primitives(int c, const double* P, double Y, double* out) const;
+  // The record of cell c from its conserved state Uc (out of line: every caller gets the same bits).
   void cell_primitives(int c, const double* Uc, double* out) const;
   void compute_primitives(const double* U);  // every cell, into both buffers
   void reconstruct();
