@@ -56,7 +56,8 @@ struct DryModel {
   void outputs(const double*, const SlopeGeometry&, double*) const {}
 
   // primitive (h, u, v) -> conserved
-  static void conserved(const double* P, double* U) {
+  template <class T>  // T: double or a Batch of cells or edge points
+  static void conserved(const T* P, T* U) {
     U[H] = P[0];
     U[HU] = P[0] * P[1];
     U[HV] = P[0] * P[2];
@@ -70,16 +71,23 @@ struct DryModel {
   }
 
   // Hydrostatic normal stress of the momentum flux, per unit "inertial mass" units: g cos h²/2.
-  double pressure(const double* P, double cos_zeta) const { return 0.5 * param.gravity * cos_zeta * P[0] * P[0]; }
+  template <class T>
+  T pressure(const T* P, T cos_zeta) const {
+    return 0.5 * param.gravity * cos_zeta * P[0] * P[0];
+  }
   // Weight per unit area normal to the bed, the coefficient of -grad b: g cos(zeta) h.
   double weight(const double* P, double cos_zeta) const { return param.gravity * cos_zeta * P[0]; }
   // Gravity wave speed sqrt(g cos(zeta) h): the eigenvalues are u_n and u_n ± c.
-  double celerity(const double* P, double cos_zeta) const { return std::sqrt(param.gravity * cos_zeta * P[0]); }
+  template <class T>
+  T celerity(const T* P, T cos_zeta) const {
+    return lanes::sqrt(param.gravity * cos_zeta * P[0]);
+  }
 
   // Physical flux normal to (nx, ny).
-  void flux(const double* P, double nx, double ny, double cos_zeta, double* F) const {
-    const double un = P[1] * nx + P[2] * ny;
-    const double p = pressure(P, cos_zeta);
+  template <class T>
+  void flux(const T* P, T nx, T ny, T cos_zeta, T* F) const {
+    const T un = P[1] * nx + P[2] * ny;
+    const T p = pressure(P, cos_zeta);
     F[H] = P[0] * un;
     F[HU] = P[0] * P[1] * un + p * nx;
     F[HV] = P[0] * P[2] * un + p * ny;

@@ -95,8 +95,9 @@ struct MixtureModel {
   }
   double mass_of_prim(const double* P) const { return density(P[3]) * P[0]; }
 
-  void conserved(const double* P, double* U) const {
-    const double m = density(P[3]) * P[0];
+  template <class T>  // T: double or a Batch of cells or edge points
+  void conserved(const T* P, T* U) const {
+    const T m = density(P[3]) * P[0];
     U[M] = m;
     U[MS] = param.solid_density * P[3] * P[0];
     U[MU] = m * P[1];
@@ -111,16 +112,21 @@ struct MixtureModel {
     P[3] = h > 0.0 ? lanes::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0) : 0.0;
   }
 
-  double pressure(const double* P, double cos_zeta) const {
+  template <class T>
+  T pressure(const T* P, T cos_zeta) const {
     return 0.5 * density(P[3]) * param.gravity * cos_zeta * P[0] * P[0];
   }
   double weight(const double* P, double cos_zeta) const { return density(P[3]) * param.gravity * cos_zeta * P[0]; }
-  double celerity(const double* P, double cos_zeta) const { return std::sqrt(param.gravity * cos_zeta * P[0]); }
+  template <class T>
+  T celerity(const T* P, T cos_zeta) const {
+    return lanes::sqrt(param.gravity * cos_zeta * P[0]);
+  }
 
-  void flux(const double* P, double nx, double ny, double cos_zeta, double* F) const {
-    const double un = P[1] * nx + P[2] * ny;
-    const double m = density(P[3]) * P[0];
-    const double p = pressure(P, cos_zeta);
+  template <class T>
+  void flux(const T* P, T nx, T ny, T cos_zeta, T* F) const {
+    const T un = P[1] * nx + P[2] * ny;
+    const T m = density(P[3]) * P[0];
+    const T p = pressure(P, cos_zeta);
     F[M] = m * un;
     F[MS] = param.solid_density * P[3] * P[0] * un;
     F[MU] = m * P[1] * un + p * nx;

@@ -10,40 +10,38 @@
 // Then each side feels a share of the pressure jump proportional to its own depth, so a deposit
 // held by Coulomb friction neither creeps by numerical diffusion nor is pushed out at its thin
 // margins (granfv's choice, docs/scheme.md). A lake at rest is unaffected: both sides are equal.
+// T: double, or a Batch of edge points (common/batch.hpp): both cases are computed and selected.
 #pragma once
-#include <algorithm>
-#include <cmath>
+#include "common/batch.hpp"
 
 namespace granfv {
 
-template <class Model>
-inline double central_upwind_flux(const Model& model, const double* PL, const double* PR, double nx, double ny,
-                                  double cos_zeta, bool rest_preserving, double* H) {
+template <class Model, class T>
+inline T central_upwind_flux(const Model& model, const T* PL, const T* PR, T nx, T ny, T cos_zeta, bool rest_preserving,
+                             T* H) {
   constexpr int NC = Model::n_cons;
-  const double unL = PL[1] * nx + PL[2] * ny, unR = PR[1] * nx + PR[2] * ny;
-  const double cL = model.celerity(PL, cos_zeta), cR = model.celerity(PR, cos_zeta);
-  const double a_out = std::max({unL + cL, unR + cR, 0.0});
-  const double a_in = std::max({cL - unL, cR - unR, 0.0});
-  const double sum = a_out + a_in;
-  if (sum <= 1e-300) {
-    for (int v = 0; v < NC; ++v) H[v] = 0.0;
-    return 0.0;
-  }
-  if (rest_preserving && PL[1] == 0.0 && PL[2] == 0.0 && PR[1] == 0.0 && PR[2] == 0.0) {
-    const double p = std::sqrt(model.pressure(PL, cos_zeta) * model.pressure(PR, cos_zeta));
-    for (int v = 0; v < NC; ++v) H[v] = 0.0;
-    H[Model::momentum_x] = p * nx;
-    H[Model::momentum_y] = p * ny;
-    return std::max(a_out, a_in);
-  }
-  double FL[NC], FR[NC], UL[NC], UR[NC];
+  const T unL = PL[1] * nx + PL[2] * ny, unR = PR[1] * nx + PR[2] * ny;
+  const T cL = model.celerity(PL, cos_zeta), cR = model.celerity(PR, cos_zeta);
+  const T a_out = lanes::max(lanes::max(unL + cL, unR + cR), 0.0);
+  const T a_in = lanes::max(lanes::max(cL - unL, cR - unR), 0.0);
+  const T sum = a_out + a_in;
+  T FL[NC], FR[NC], UL[NC], UR[NC];
   model.flux(PL, nx, ny, cos_zeta, FL);
   model.flux(PR, nx, ny, cos_zeta, FR);
   model.conserved(PL, UL);
   model.conserved(PR, UR);
-  const double inv = 1.0 / sum, diffusion = a_out * a_in * inv;
+  const T inv = 1.0 / sum, diffusion = a_out * a_in * inv;
   for (int v = 0; v < NC; ++v) H[v] = (a_out * FL[v] + a_in * FR[v]) * inv - diffusion * (UR[v] - UL[v]);
-  return std::max(a_out, a_in);
+  if (rest_preserving) {
+    const auto at_rest = (PL[1] == 0.0) & (PL[2] == 0.0) & (PR[1] == 0.0) & (PR[2] == 0.0);
+    const T p = lanes::sqrt(model.pressure(PL, cos_zeta) * model.pressure(PR, cos_zeta));
+    for (int v = 0; v < NC; ++v) H[v] = at_rest ? 0.0 : H[v];
+    H[Model::momentum_x] = at_rest ? p * nx : H[Model::momentum_x];
+    H[Model::momentum_y] = at_rest ? p * ny : H[Model::momentum_y];
+  }
+  const auto no_waves = sum <= 1e-300;
+  for (int v = 0; v < NC; ++v) H[v] = no_waves ? 0.0 : H[v];
+  return no_waves ? 0.0 : lanes::max(a_out, a_in);
 }
 
 }  // namespace granfv

@@ -737,55 +737,76 @@ double Solver<Model>::compute_fluxes() {
 template <class Model>
 template <int NGP>
 double Solver<Model>::compute_fluxes_at() {
-  constexpr int ngp = NGP;
+  // The edges go in batches of batch_width, in the active list's order: their edge points are
+  // gathered lane by lane (ghost states at boundaries), the central-upwind flux (two square
+  // roots and a division) is computed for the whole batch, and the fluxes are stored edge by
+  // edge. Lanes past the list's end hold dry states and are dropped.
+  constexpr int W = batch_width;
   double dt = INFINITY;
   const int na = static_cast<int>(active_edges_.size());
+  const int n_batches = (na + W - 1) / W;
+  const bool rest_preserving = options_.rest_preserving;
 #pragma omp parallel for schedule(static) reduction(min : dt)
-  for (int k = 0; k < na; ++k) {
-    const int e = active_edges_[k];
-    const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
-    const bool boundary = mesh_.edge_cells[e][1] < 0;
-    double H[NC] = {};
-    double speed = 0.0;
-    for (int g = 0; g < ngp; ++g) {
-      const double* PL = &pts_[((static_cast<std::size_t>(e) * 2) * ngp + g) * NQ];
-      double G[NP];
-      const double* PR = &pts_[((static_cast<std::size_t>(e) * 2 + 1) * ngp + g) * NQ];
-      if (boundary) {
-        ghost(PL, e, G);
-        PR = G;
+  for (int j = 0; j < n_batches; ++j) {
+    const int first = j * W, count = std::min(W, na - first);
+    Batch nx = {}, ny = {}, radius = {};
+    for (int l = 0; l < count; ++l) {
+      const int e = active_edges_[first + l];
+      nx[l] = mesh_.edge_nx[e], ny[l] = mesh_.edge_ny[e], radius[l] = edge_cfl_radius_[e];
+    }
+    Batch H[NC] = {}, speed = {};
+    for (int g = 0; g < NGP; ++g) {
+      Batch PL[NP] = {}, PR[NP] = {}, cos_zeta = {};
+      for (int l = 0; l < count; ++l) {
+        const int e = active_edges_[first + l];
+        const double* left = &pts_[((static_cast<std::size_t>(e) * 2) * NGP + g) * NQ];
+        const double* right = &pts_[((static_cast<std::size_t>(e) * 2 + 1) * NGP + g) * NQ];
+        double G[NP];
+        if (mesh_.edge_cells[e][1] < 0) {
+          ghost(left, e, G);
+          right = G;
+        }
+        for (int v = 0; v < NP; ++v) PL[v][l] = left[v], PR[v][l] = right[v];
+        cos_zeta[l] = gp_cos_[e * NGP + g];
       }
-      double Hg[NC];
-      speed = std::max(speed, central_upwind_flux(model_, PL, PR, nx, ny, gp_cos_[e * ngp + g], options_.rest_preserving, Hg));
+      Batch Hg[NC];
+      speed = lanes::max(speed, central_upwind_flux(model_, PL, PR, nx, ny, cos_zeta, rest_preserving, Hg));
       if constexpr (NGP == 1) {
         for (int v = 0; v < NC; ++v) H[v] = Hg[v];
       } else {
         for (int v = 0; v < NC; ++v) H[v] += gauss_w_[g] * Hg[v];
       }
     }
-    if constexpr (Model::fraction_component >= 0) {
+    if constexpr (has_fraction) {
       // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor cell's
       // value (Larrouturou 1991): Y stays within its neighbours' range, so 0 <= Y <= 1 exactly
-      constexpr int f = Model::fraction_component;
-      // the donor's Y from its side's record; through a wall, outflow or fixed-depth boundary the
-      // ghost carries the inside cell's fraction, through an inflow or a discharge the prescribed one
-      const double* left = &pts_[static_cast<std::size_t>(e) * 2 * ngp * NQ];
-      const double* right = left + static_cast<std::size_t>(ngp) * NQ;
-      const BoundaryKind kind = boundary ? conditions_[mesh_.edge_boundary[e]].kind : BoundaryKind::wall;
-      double Y;
-      if (H[0] >= 0.0 || (boundary && kind != BoundaryKind::inflow && kind != BoundaryKind::discharge)) {
-        Y = left[NP];
-      } else if (!boundary) {
-        Y = right[NP];
-      } else {
-        double Ug[NC];
-        model_.conserved(conditions_[mesh_.edge_boundary[e]].inflow.data(), Ug);
-        Y = Ug[0] > 0.0 ? Ug[f] / Ug[0] : 0.0;
+      // The donor's Y from its side's record; through a wall, outflow or fixed-depth boundary the
+      // ghost carries the inside cell's fraction, through an inflow or a discharge the prescribed one.
+      Batch from_left = {}, from_right = {}, left_always = {};
+      for (int l = 0; l < count; ++l) {
+        const int e = active_edges_[first + l];
+        const double* left = &pts_[static_cast<std::size_t>(e) * 2 * NGP * NQ];
+        from_left[l] = left[NP];
+        if (mesh_.edge_cells[e][1] >= 0) {
+          from_right[l] = left[NGP * NQ + NP];
+        } else if (const auto& bc = conditions_[mesh_.edge_boundary[e]];
+                   bc.kind == BoundaryKind::inflow || bc.kind == BoundaryKind::discharge) {
+          double Ug[NC];
+          model_.conserved(bc.inflow.data(), Ug);
+          from_right[l] = Ug[0] > 0.0 ? Ug[Model::fraction_component] / Ug[0] : 0.0;
+        } else {
+          left_always[l] = 1.0;
+        }
       }
-      H[f] = H[0] * Y;
+      const Batch Y = (H[0] >= 0.0) | (left_always > 0.0) ? from_left : from_right;
+      H[Model::fraction_component] = H[0] * Y;
     }
-    for (int v = 0; v < NC; ++v) flux_[static_cast<std::size_t>(e) * NC + v] = H[v];
-    if (speed > 0.0) dt = std::min(dt, edge_cfl_radius_[e] / speed);
+    const Batch edge_dt = speed > 0.0 ? radius / speed : INFINITY;
+    for (int l = 0; l < count; ++l) {
+      const int e = active_edges_[first + l];
+      for (int v = 0; v < NC; ++v) flux_[static_cast<std::size_t>(e) * NC + v] = H[v][l];
+      dt = std::min(dt, edge_dt[l]);
+    }
   }
   return dt;
 }

@@ -1,8 +1,12 @@
 // Properties of the dry model and the central-upwind flux over random states and normals.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <numeric>
 #include <random>
+#include <vector>
 
 #include "models/dry.hpp"
 #include "scheme/central_upwind.hpp"
@@ -87,7 +91,7 @@ TEST(DryModel, RoundTripAndDryState) {
   EXPECT_DOUBLE_EQ(U[2] / U[0], -0.5);
   const double dry[3] = {0, 0, 0};
   double H[3];
-  EXPECT_EQ(central_upwind_flux(model, dry, dry, 1, 0, 1, true, H), 0.0);
+  EXPECT_EQ(central_upwind_flux(model, dry, dry, 1.0, 0.0, 1.0, true, H), 0.0);
   for (double h : H) EXPECT_EQ(h, 0.0);
 }
 
@@ -116,4 +120,52 @@ TEST(DryModel, CoulombProjectionNeverReversesOrStartsMotion) {
   double U[3] = {0.1, 0.5, 0.0};
   model.implicit_step(U, 5.0, SlopeGeometry{0.0, 1.0, -1.0}, 0.1);
   EXPECT_EQ(U[1], 0.5);
+}
+
+// The solver computes the fluxes of batches of edge points in vector lanes. Each lane must give
+// the one-point flux (to round-off: the compiler may fuse a multiply and an add differently in
+// the two) and its bits must not depend on its lane nor on the other lanes, with dry and at-rest
+// points among them (the selected cases).
+TEST(DryModel, BatchedCentralUpwindIsTheOnePointFluxInEveryLane) {
+  DryModel model(DryModel::Parameters{9.81, 0.3, 1.0});
+  RandomStates r;
+  constexpr int n = 4096;
+  std::vector<std::array<double, 3>> left(n), right(n);
+  std::vector<std::array<double, 3>> geometry(n);  // nx, ny, cos zeta
+  for (int i = 0; i < n; ++i) {
+    r.prim(left[i].data()), r.prim(right[i].data());
+    if (i % 7 == 0) left[i] = {0.0, 0.0, 0.0};                                  // dry
+    if (i % 5 == 0) left[i][1] = left[i][2] = right[i][1] = right[i][2] = 0.0;  // at rest
+    const auto [nx, ny] = r.normal();
+    geometry[i] = {nx, ny, 0.6 + 0.4 * std::abs(ny)};
+  }
+  auto batched = [&](const std::vector<int>& order, std::vector<std::array<double, 4>>& out) {
+    for (int first = 0; first < n; first += batch_width) {
+      Batch PL[3], PR[3], nx, ny, cos_zeta, H[3];
+      for (int l = 0; l < batch_width; ++l) {
+        const int i = order[first + l];
+        for (int v = 0; v < 3; ++v) PL[v][l] = left[i][v], PR[v][l] = right[i][v];
+        nx[l] = geometry[i][0], ny[l] = geometry[i][1], cos_zeta[l] = geometry[i][2];
+      }
+      const Batch speed = central_upwind_flux(model, PL, PR, nx, ny, cos_zeta, true, H);
+      for (int l = 0; l < batch_width; ++l) out[order[first + l]] = {H[0][l], H[1][l], H[2][l], speed[l]};
+    }
+  };
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<std::array<double, 4>> in_order(n), shuffled(n);
+  batched(order, in_order);
+  std::shuffle(order.begin(), order.end(), r.rng);
+  batched(order, shuffled);
+  int at_rest = 0;
+  for (int i = 0; i < n; ++i) {
+    double H[3];
+    const double speed = central_upwind_flux(model, left[i].data(), right[i].data(), geometry[i][0], geometry[i][1],
+                                             geometry[i][2], true, H);
+    ASSERT_EQ(std::memcmp(in_order[i].data(), shuffled[i].data(), 4 * sizeof(double)), 0) << i;
+    for (int v = 0; v < 3; ++v) ASSERT_NEAR(in_order[i][v], H[v], 1e-13 * (1 + std::abs(H[v]))) << i << " " << v;
+    ASSERT_NEAR(in_order[i][3], speed, 1e-14 * speed) << i;
+    at_rest += H[0] == 0.0 && speed > 0.0;
+  }
+  EXPECT_GT(at_rest, n / 10);  // the rest-preserving case was taken
 }
