@@ -47,8 +47,9 @@ struct DryModel {
   // A state at rest keeps its mass (no explicit mass source) and stays at rest (implicit_step):
   // so a film the scheme holds still, with no mass flux, does not change (the active set skips it).
   static constexpr bool rest_is_steady = true;
-  // cells per call of implicit_step in the solver: one (a square root and a division do not pay
-  // for gathering a batch's lanes)
+  // cells per call of implicit_step in the solver (and per batch of the next stage's primitives
+  // after it): one (a square root and a division do not pay for gathering a batch's lanes:
+  // docs/performance.md)
   static constexpr int implicit_step_lanes = 1;
   // model fields for the outputs: none beyond h and the velocity
   static constexpr int n_outputs = 0;
