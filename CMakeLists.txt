@@ -10,6 +10,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # errno is never read: square roots compile to the instruction alone (no check and library call for
 # a negative argument)
 add_compile_options(-fno-math-errno)
+# the vector types (common/batch.hpp) pass between functions built with the same flags: GCC's note
+# that their calling convention depends on the instruction set (without -march=native) is moot
+add_compile_options(-Wno-psabi)
 
 option(GRANFV_OPENMP "Build with OpenMP" ON)
 option(GRANFV_TESTS "Build the GoogleTest suite" ON)
