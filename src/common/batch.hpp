@@ -25,18 +25,6 @@ inline double get(Batch x, int l) { return x[l]; }
 inline void set(double& x, int, double v) { x = v; }
 inline void set(Batch& x, int l, double v) { x[l] = v; }
 
-// x in every lane (T{} is zero in every lane)
-template <class T>
-inline T broadcast(double x) {
-  if constexpr (std::is_same_v<T, double>) {
-    return x;
-  } else {
-    T r;
-    for (int l = 0; l < batch_width; ++l) r[l] = x;
-    return r;
-  }
-}
-
 inline double sqrt(double x) { return std::sqrt(x); }
 inline Batch sqrt(Batch x) {
   Batch r;

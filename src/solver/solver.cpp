@@ -921,15 +921,13 @@ inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const dou
 }
 
 template <class Model>
-inline bool Solver<Model>::finish_cell(int c, double* Uc, double depth_before, double* Uout) {
+inline bool Solver<Model>::store_state(int c, const double* Uc, double* Uout) const {
   const int n = mesh_.n_cells;
-  if (depth_before >= options_.dry_depth && depth_before < options_.speed_limit_depth) limit_thin_speed(c, Uc);
   bool good = Uc[0] >= 0.0;
   for (int v = 0; v < NC; ++v) {
     Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
     good = good && std::isfinite(Uc[v]);
   }
-  cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);  // the next stage's
   return good;
 }
 
@@ -954,8 +952,10 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       explicit_stage(k, Ustage, U0, a0, dt, Uc, u, h);
       const double before = Uc[frac];
       model_.implicit_step(Uc, u, slope_[c].cos_zeta, slope_[c].kappa, tau);
-      if constexpr (Model::fraction_component >= 0) source += (Uc[frac] - before) * faces_[c].area;
-      if (!finish_cell(c, Uc, h, Uout)) bad = true;
+      if constexpr (has_fraction) source += (Uc[frac] - before) * faces_[c].area;
+      if (speed_limited(h)) limit_thin_speed(c, Uc);
+      if (!store_state(c, Uc, Uout)) bad = true;
+      cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);  // the next stage's
     }
   } else {
     // The cells go in batches of W, in the active list's order: the explicit stage cell by
@@ -980,8 +980,8 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       model_.implicit_step(Ub, ub, cos_zeta, kappa, tau);
       for (int l = 0; l < count; ++l) {
         const int c = active_cells_[first + l];
-        if constexpr (Model::fraction_component >= 0) source += (lanes::get(Ub[frac], l) - lanes::get(before, l)) * faces_[c].area;
-        if (const double h = depth_before[l]; h >= options_.dry_depth && h < options_.speed_limit_depth) {
+        if constexpr (has_fraction) source += (lanes::get(Ub[frac], l) - lanes::get(before, l)) * faces_[c].area;
+        if (speed_limited(depth_before[l])) {
           double Uc[NC];
           for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
           limit_thin_speed(c, Uc);
@@ -992,12 +992,9 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       lane_primitives(Ub, Pb, Yb);
       for (int l = 0; l < count; ++l) {
         const int c = active_cells_[first + l];
-        for (int v = 0; v < NC; ++v) {
-          const double value = lanes::get(Ub[v], l);
-          Uout[static_cast<std::size_t>(v) * n + c] = value;
-          if (!std::isfinite(value)) bad = true;
-        }
-        if (lanes::get(Ub[0], l) < 0.0) bad = true;
+        double Uc[NC];
+        for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
+        if (!store_state(c, Uc, Uout)) bad = true;
         double P[NP];
         for (int k = 0; k < NP; ++k) P[k] = lanes::get(Pb[k], l);
         store_primitives(c, P, lanes::get(Yb, l), &next_[static_cast<std::size_t>(c) * NS]);

@@ -124,9 +124,10 @@ class Solver {
   // depth h that part reads.
   void explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc, double& u,
                       double& h) const;
-  // After the implicit part: the thin cells' speed limit, the store into Uout, the next stage's
-  // primitives; false where the state is not finite or negative in depth.
-  bool finish_cell(int c, double* Uc, double depth_before, double* Uout);
+  // A stage's output of cell c into Uout; false where it is not finite or negative in depth.
+  bool store_state(int c, const double* Uc, double* Uout) const;
+  // whether a cell of this depth before its implicit part gets limit_thin_speed
+  bool speed_limited(double h) const { return h >= options_.dry_depth && h < options_.speed_limit_depth; }
   // returns the area integral of the implicit change of the transported fraction
   double update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
   void ghost(const double* P, int e, double* G) const;
