@@ -26,7 +26,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 find_package(Gmsh REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 if(GRANFV_OPENMP)
@@ -34,6 +34,8 @@ if(GRANFV_OPENMP)
 endif()
 
 add_library(granfv_core
+  src/common/files.cpp
+  src/common/interrupt.cpp
   src/chute/profile.cpp
   src/mesh/mesh.cpp
   src/mesh/gmsh_io.cpp

@@ -23,6 +23,7 @@
 
 #include "app/simulation.hpp"
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 #include "io/scene.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "mesh/mesh.hpp"
@@ -246,7 +247,7 @@ int main(int argc, char** argv) {
   std::string restart;
   run->add_option("--out", out_dir, "output directory (overrides [output] directory)");
   run->add_option("--restart", restart, "continue from this checkpoint (OUT/<scene>.ckpt)");
-  run->add_option("--threads", threads, "OpenMP threads");
+  run->add_option("--threads", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::Range(0, 4096));
   run->add_flag("--quiet", quiet, "no progress lines");
   std::vector<std::string> run_setnumber;
   run->add_option("--setnumber", run_setnumber, "NAME VALUE: override a [mesh.parameters] value of the scene")
@@ -260,13 +261,13 @@ int main(int argc, char** argv) {
   bench->add_option("--model", bench_model_name, "dry or mixture")->check(CLI::IsMember({"dry", "mixture"}));
   int bench_steps = 20, bench_order = 2;
   std::string bench_json;
-  bench->add_option("--cells", bench_cells, "target number of triangles");
-  bench->add_option("--steps", bench_steps, "time steps measured");
-  bench->add_option("--order", bench_order, "1 or 2");
+  bench->add_option("--cells", bench_cells, "target number of triangles")->check(CLI::Range(100.0, 1e8));
+  bench->add_option("--steps", bench_steps, "time steps measured")->check(CLI::Range(1, 1000000000));
+  bench->add_option("--order", bench_order, "1 or 2")->check(CLI::IsMember({1, 2}));
   std::string bench_limiter = to_string(SchemeOptions{}.limiter);
   bench->add_option("--limiter", bench_limiter, "barth_jespersen (default) or minmod")
       ->check(CLI::IsMember({"minmod", "barth_jespersen"}));
-  bench->add_option("--threads", threads, "OpenMP threads");
+  bench->add_option("--threads", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::Range(0, 4096));
   bench->add_option("--json", bench_json, "also write the result as JSON");
 
   auto* verify = app.add_subcommand("verify", "run a verification case against its exact solution (docs/accuracy.md)");
@@ -275,13 +276,13 @@ int main(int argc, char** argv) {
   bool verify_csv = false, verify_list = false;
   std::string verify_cells;
   verify->add_option("case", verify_case, "the case (--list names them)");
-  verify->add_option("--size", verify_size, "triangle size [m] (default: the case's)");
+  verify->add_option("--size", verify_size, "triangle size [m] (default: the case's)")->check(CLI::Range(1e-4, 10.0));
   verify->add_option("--variant", verify_variant, "scheme variant (--list names them)");
   verify->add_option("--dry-depth", verify_dry_depth, "[numerics] dry_depth [m] for this run (default: the scheme's)");
   verify->add_option("--speed-limit-depth", verify_speed_limit_depth, "[numerics] speed_limit_depth [m] for this run (0: off)");
   verify->add_option("--desingularisation-depth", verify_desingularisation_depth,
                      "[numerics] desingularisation_depth [m] for this run (0: u = q/h wherever h > 0)");
-  verify->add_option("--threads", threads, "OpenMP threads");
+  verify->add_option("--threads", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::Range(0, 4096));
   verify->add_flag("--csv", verify_csv, "print a CSV header and row");
   verify->add_option("--cells-out", verify_cells, "write each cell's depth, velocity and the exact values (CSV)");
   verify->add_flag("--list", verify_list, "list the cases and variants");
@@ -295,6 +296,11 @@ int main(int argc, char** argv) {
 #ifdef _OPENMP
   if (threads > 0) omp_set_num_threads(threads);
 #endif
+  if (setnumber.size() % 2 || run_setnumber.size() % 2) {
+    std::fprintf(stderr, "granfv: error: command line: -setnumber: expected NAME VALUE pairs, found an odd number of words\n");
+    return 2;
+  }
+  if (*run || *mesh || *info) install_stop_handlers();  // a signal at any moment is seen
   try {
     if (*mesh) {
       GeoParameters params;
@@ -354,6 +360,21 @@ int main(int argc, char** argv) {
   } catch (const RunFailure& e) {
     std::fprintf(stderr, "granfv: run failed: %s\n", e.what());
     return 3;
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "granfv: %s\n", e.what());
+    return 130;
+  } catch (const std::bad_alloc&) {  // before the run writes (a run's own failures are RunFailure)
+    std::fprintf(stderr, "granfv: error: out of memory while reading the input (a mesh or checkpoint too large?)\n");
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granfv: error: %s\n", e.what());
+    return 2;
+  } catch (const std::string& e) {  // gmsh throws its messages as strings
+    std::fprintf(stderr, "granfv: error: gmsh: %s\n", e.c_str());
+    return 2;
+  } catch (...) {
+    std::fprintf(stderr, "granfv: error: an unexpected error of unknown type\n");
+    return 2;
   }
   return 0;
 }

@@ -12,13 +12,13 @@
 #include <omp.h>
 #endif
 
-#include <atomic>
-#include <csignal>
 #include <memory>
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 #include "io/checkpoint.hpp"
+#include "common/files.hpp"
 #include "io/vtu.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "models/dry.hpp"
@@ -191,9 +191,6 @@ std::vector<double> output_schedule(const Scene& sc) {
   return out;
 }
 
-std::atomic<int> stop_signal{0};
-extern "C" void on_stop_signal(int sig) { stop_signal.store(sig); }
-
 // Live progress on a terminal, plain periodic lines otherwise.
 class Progress {
  public:
@@ -239,28 +236,33 @@ class Run {
       throw InputError(sc_.file, "[initial]", "the initial state puts no material on the mesh " + sc_.mesh_file +
                                                  " (is the release outside the chute?)");
     locate_probes();
-    Checkpoint restart;
-    if (!opt_.restart.empty()) {
-      restart = read_checkpoint(opt_.restart);
-      if (restart.scene_hash != hash_ || restart.n_cells != static_cast<std::uint64_t>(mesh_.n_cells) ||
-          restart.n_cons != static_cast<std::uint64_t>(Model::n_cons))
-        throw InputError(opt_.restart, "", "this checkpoint belongs to another scene or mesh than " + sc_.file +
-                                               " (its scene hash differs)");
-    }
-    // all input valid: now, and only now, write
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
+    base_ = (std::filesystem::path(dir_) / sc_.name).string();
+    Checkpoint restart;
+    const bool resumed = !opt_.restart.empty();
+    if (resumed) {
+      restart = read_checkpoint(opt_.restart);
+      check_restart(restart);
+    }
+    check_output_targets();
+    if (stop_requested() != 0) throw Interrupted("interrupted before the run started; nothing written");
+    // all input valid: now, and only now, write
     std::error_code made;
     std::filesystem::create_directories(dir_, made);
     if (made || !std::filesystem::is_directory(dir_))
       throw InputError(dir_, "", "cannot create the output directory" + (made ? " (" + made.message() + ")" : std::string()));
-    base_ = (std::filesystem::path(dir_) / sc_.name).string();
-    // temporaries (*.part) a killed run of this scene may have left
+    lock_ = OutputLock(dir_, sc_.name);
+    // temporaries (*.part) that a killed run of this scene left: exactly this scene's names
     for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
       const std::string f = entry.path().filename().string();
-      if (f.rfind(sc_.name, 0) == 0 && entry.path().extension() == ".part") std::filesystem::remove(entry.path());
+      if (f.size() > 5 && f.ends_with(".part") && is_output_name(f.substr(0, f.size() - 5)) && !entry.is_directory())
+        std::filesystem::remove(entry.path());
     }
     pvd_ = std::make_unique<PvdWriter>(base_ + ".pvd");
-    const bool resumed = !opt_.restart.empty();
+    if (resumed) {  // rows a killed run wrote after its checkpoint go: each row once
+      keep_rows_until(base_ + "_diagnostics.csv", restart.time);
+      if (!sc_.probes.empty()) keep_rows_until(base_ + "_probes.csv", restart.time);
+    }
     open_series(resumed);
     sum_.mass_initial = mass0;
     sum_.pvd = pvd_->path();
@@ -284,18 +286,14 @@ class Run {
       write_output();
       next = 1;
     }
-    struct sigaction action {}, old_int{}, old_term{};
-    action.sa_handler = on_stop_signal;
-    sigaction(SIGINT, &action, &old_int);
-    sigaction(SIGTERM, &action, &old_term);
-    stop_signal.store(0);
     Progress progress(opt_.quiet, sc_.end_time);
     progress.start(solver_.time, solver_.steps);
     const long steps_at_start = solver_.steps;
     const long active_at_start = solver_.active_cell_steps;
+    std::string failure;
     try {
       while (next < schedule_.size()) {
-        if (stop_signal.load() != 0 || (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
+        if (stop_requested() != 0 || (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
           sum_.interrupted = true;
           vtu_.write(base_ + "_interrupted.vtu", recorder_.fields());
           write_checkpoint_file(next);
@@ -321,16 +319,32 @@ class Run {
         sum_.output_seconds += std::chrono::duration<double>(t2 - t1).count();
         progress.update(solver_.time, solver_.steps, next == schedule_.size());
       }
-    } catch (const RunFailure&) {
-      sigaction(SIGINT, &old_int, nullptr);
-      sigaction(SIGTERM, &old_term, nullptr);
-      progress.finish();
-      vtu_.write(base_ + "_last_good.vtu", recorder_.fields());
-      write_checkpoint_file(next);
-      throw;
+    } catch (const RunFailure& e) {
+      failure = e.what();
+    } catch (const std::exception& e) {
+      failure = std::string("unexpected error: ") + e.what();
     }
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
+    if (!failure.empty()) {
+      progress.finish();
+      // the last good state, each file on its own: a full disk may refuse them too. After a
+      // failed write the previous checkpoint stays: it and the outputs it lists are complete.
+      std::string lost;
+      try {
+        vtu_.write(base_ + "_last_good.vtu", recorder_.fields());
+      } catch (const std::exception& e) {
+        lost += "; the last good state was not written (" + std::string(e.what()) + ")";
+      }
+      if (writing_) {
+        lost += "; the last complete checkpoint is kept";
+      } else {
+        try {
+          write_checkpoint_file(next);
+        } catch (const std::exception& e) {
+          lost += "; no new checkpoint (" + std::string(e.what()) + "), the previous one is kept";
+        }
+      }
+      throw RunFailure(failure + lost);
+    }
     progress.finish();
     sum_.steps = solver_.steps;
     sum_.cell_steps = solver_.steps - steps_at_start > 0 ? (solver_.steps - steps_at_start) * mesh_.n_cells : 0;
@@ -345,6 +359,47 @@ class Run {
   }
 
  private:
+  // A checkpoint must be this scene's, hold finite values, lie before the end and list outputs
+  // of this scene that are in the output directory.
+  void check_restart(const Checkpoint& ck) const {
+    const std::string& f = opt_.restart;
+    if (ck.scene_hash != hash_ || ck.n_cells != static_cast<std::uint64_t>(mesh_.n_cells) ||
+        ck.n_cons != static_cast<std::uint64_t>(Model::n_cons))
+      throw InputError(f, "", "this checkpoint belongs to another scene or mesh than " + sc_.file + " (its scene hash differs)");
+    if (!(std::isfinite(ck.time) && ck.time >= 0 && std::isfinite(ck.boundary_outflow) && ck.steps >= 0 && ck.cell_steps >= 0 &&
+          ck.outputs_written >= 0 && ck.outputs_written == static_cast<std::int64_t>(ck.pvd.size())))
+      throw InputError(f, "", "corrupt checkpoint: its time, counters or output list are out of range");
+    for (const auto* v : {&ck.state, &ck.h_max, &ck.speed_max})
+      for (double x : *v)
+        if (!std::isfinite(x)) throw InputError(f, "", "corrupt checkpoint: it holds a value that is not a finite number");
+    if (ck.time >= sc_.end_time * (1 - 1e-12)) {
+      std::ostringstream s;
+      s << "the checkpoint is at t = " << ck.time << " s, at or past [time] end = " << sc_.end_time << " s of " << sc_.file
+        << ": nothing to continue (raise end to run further)";
+      throw InputError(f, "", s.str());
+    }
+    for (const auto& [t, name] : ck.pvd) {
+      if (!(std::isfinite(t) && t >= 0) || !is_output_name(name) || !name.ends_with(".vtu"))
+        throw InputError(f, "", "corrupt checkpoint: it lists an output \"" + name + "\" that is not one of scene " + sc_.name + "'s");
+      if (sc_.write_fields && !std::filesystem::is_regular_file(std::filesystem::path(dir_) / name))
+        throw InputError(f, "", "the checkpoint's output " + name + " is not in the output directory " + dir_ +
+                                    "; restart with --out set to the directory of the checkpoint's run");
+    }
+  }
+
+  // Names this run writes (a directory in the way would make the run fail later).
+  bool is_output_name(const std::string& f) const { return is_scene_output(f, sc_.name); }
+  void check_output_targets() const {
+    std::error_code ec;
+    if (!std::filesystem::exists(dir_, ec)) return;
+    if (!std::filesystem::is_directory(dir_, ec)) throw InputError(dir_, "", "the output directory is a file");
+    for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
+      const std::string f = entry.path().filename().string();
+      if (entry.is_directory(ec) && (is_output_name(f) || f == sc_.name + ".lock"))
+        throw InputError(entry.path().string(), "", "is a directory where the run writes a file of scene " + sc_.name);
+    }
+  }
+
   void locate_probes() {
     for (const auto& p : sc_.probes) {
       const int c = locate(mesh_, p.x, p.y);
@@ -361,10 +416,12 @@ class Run {
   void open_series(bool append) {
     const auto mode = append ? std::ios::app : std::ios::trunc;
     diag_.open(base_ + "_diagnostics.csv", std::ios::out | mode);
+    if (!diag_) throw RunFailure("cannot open " + base_ + "_diagnostics.csv for writing");
     if (!append) diag_ << "t,dt,mass,solid_mass,kinetic_energy,max_speed,front_x,active_cells,wall_s\n";
     diag_.precision(12);
     if (!sc_.probes.empty()) {
       probes_.open(base_ + "_probes.csv", std::ios::out | mode);
+      if (!probes_) throw RunFailure("cannot open " + base_ + "_probes.csv for writing");
       if (!append) {
         probes_ << "t";
         for (const auto& p : sc_.probes) {
@@ -461,12 +518,14 @@ class Run {
 
   void write_output() {
     if (!sc_.write_fields) return;
+    writing_ = true;  // stays true when a write throws
     char name[64];
     std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
     const std::string file = sc_.name + name;
     vtu_.write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
     pvd_->add(solver_.time, file);
     ++sum_.outputs_written;
+    writing_ = false;
   }
 
   void write_checkpoint_file(std::size_t next) {
@@ -485,10 +544,13 @@ class Run {
     ck.speed_max.assign(recorder_.speed_max().begin(), recorder_.speed_max().end());
     ck.pvd = pvd_->entries();
     sum_.checkpoint = base_ + ".ckpt";
+    writing_ = true;
     write_checkpoint(sum_.checkpoint, ck);
+    writing_ = false;
   }
 
   void write_diagnostics(double dt) {
+    writing_ = true;
     const Stats st = step_stats_;
     const long active = solver_.active_cells();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start_).count();
@@ -497,6 +559,7 @@ class Run {
     line << solver_.time << "," << dt << "," << st.mass << "," << st.solid << "," << st.ke << "," << st.vmax << ","
          << (std::isfinite(st.front) ? st.front : 0.0) << "," << active << "," << wall << "\n";
     diag_ << line.str() << std::flush;
+    if (!diag_) throw RunFailure("cannot write " + base_ + "_diagnostics.csv (a full disk?)");
     if (probes_.is_open()) {
       std::ostringstream p;
       p.precision(10);
@@ -513,7 +576,9 @@ class Run {
       }
       p << "\n";
       probes_ << p.str() << std::flush;
+      if (!probes_) throw RunFailure("cannot write " + base_ + "_probes.csv (a full disk?)");
     }
+    writing_ = false;
   }
 
   const Scene& sc_;
@@ -529,6 +594,8 @@ class Run {
   std::vector<int> probe_cells_;
   std::string dir_, base_;
   std::unique_ptr<PvdWriter> pvd_;
+  OutputLock lock_;
+  bool writing_ = false;  // a write is under way (or failed)
   std::ofstream diag_, probes_;
   std::chrono::steady_clock::time_point clock_start_;
   RunSummary sum_;
@@ -593,7 +660,7 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
   h.integer(o.edge_gauss_points), h.number(o.cfl), h.number(o.desingularisation_depth), h.number(o.dry_depth);
   h.number(o.speed_limit_depth);
   h.integer(o.draining), h.integer(o.wet_dry_reconstruction), h.integer(o.rest_preserving);
-  h.number(sc.output_interval);
+  h.number(sc.output_interval_given ? sc.output_interval : -1.0);
   for (double t : sc.output_times) h.number(t);
   return h.value();
 }

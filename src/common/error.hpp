@@ -1,5 +1,6 @@
 // Error types shared by every layer. InputError: bad user input (exit code 2);
-// RunFailure: the simulation broke down (exit code 3).
+// RunFailure: the simulation broke down or could not write (exit code 3);
+// Interrupted: SIGINT or SIGTERM before the run wrote anything (exit code 130).
 #pragma once
 #include <stdexcept>
 #include <string>
@@ -14,8 +15,15 @@ class InputError : public std::runtime_error {
       : std::runtime_error(file + (where.empty() ? "" : ": " + where) + ": " + what) {}
 };
 
-// A run that blew up: NaN, negative depth, collapsing time step.
+// A run that blew up (NaN, negative depth, collapsing time step) or an output that could not be
+// written (a full disk, a directory in the way).
 class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A stop signal that arrived before any output was written (while meshing, say).
+class Interrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 
 namespace granfv {
 
@@ -55,9 +56,11 @@ class Reader {
     std::memcpy(p, data_.data() + pos_, n);
     pos_ += n;
   }
+  std::size_t left() const { return data_.size() - pos_; }
   std::vector<double> doubles(std::uint64_t expected) {
     const auto n = get<std::uint64_t>();
     if (n != expected) throw InputError(path_, "", "corrupt checkpoint: an array has the wrong length");
+    if (n > left() / sizeof(double)) throw InputError(path_, "", "truncated checkpoint (expected more data)");
     std::vector<double> v(n);
     raw(v.data(), n * sizeof(double));
     return v;
@@ -89,12 +92,19 @@ void write_checkpoint(const std::string& path, const Checkpoint& ck) {
     }
     const std::uint64_t sum = w.sum();
     f.write(reinterpret_cast<const char*>(&sum), sizeof sum);
-    if (!f) throw std::runtime_error("cannot write the checkpoint " + tmp);
+    f.close();
+    if (!f) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw RunFailure("cannot write the checkpoint " + tmp + " (a full disk?); the previous checkpoint " + path + " is kept");
+    }
   }
-  std::filesystem::rename(tmp, path);
+  sync_file(tmp);
+  commit_file(tmp, path);
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
+  require_regular_file(path, std::uintmax_t{1} << 40, "a granfv checkpoint");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "", "cannot open the checkpoint");
   std::vector<char> data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -119,16 +129,20 @@ Checkpoint read_checkpoint(const std::string& path) {
   ck.cell_steps = r.get<std::int64_t>();
   ck.next_output = r.get<std::int64_t>();
   ck.outputs_written = r.get<std::int64_t>();
+  if (ck.n_cons == 0 || ck.n_cons > 16 || ck.n_cells == 0 || ck.n_cells > r.left() / sizeof(double))
+    throw InputError(path, "", "corrupt checkpoint: its cell or component count is out of range");
   ck.state = r.doubles(ck.n_cells * ck.n_cons);
   ck.h_max = r.doubles(ck.n_cells);
   ck.speed_max = r.doubles(ck.n_cells);
   const auto entries = r.get<std::uint64_t>();
+  if (entries > r.left() / 16) throw InputError(path, "", "corrupt checkpoint: its output list is longer than the file");
   for (std::uint64_t i = 0; i < entries; ++i) {
     const double t = r.get<double>();
     const auto len = r.get<std::uint64_t>();
     if (len > 4096) throw InputError(path, "", "corrupt checkpoint: an output file name is too long");
     std::string name(len, '\0');
     r.raw(name.data(), len);
+    if (!invalid_name_reason(name).empty()) throw InputError(path, "", "corrupt checkpoint: an output file name is not a plain file name");
     ck.pvd.emplace_back(t, name);
   }
   return ck;

@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 
 namespace granfv {
 namespace {
@@ -53,6 +54,7 @@ class Section {
     std::optional<double> v = n->value<double>();
     if (!v || !(n->is_floating_point() || n->is_integer()))
       fail(key, "expected a number" + (unit.empty() ? "" : " in" + unit) + ", found " + describe(*n) + line_of(*n));
+    if (!std::isfinite(*v)) fail(key, "expected a finite number" + range(lo, hi, open_hi) + unit + ", found " + describe(*n) + line_of(*n));
     if (!(*v >= lo) || !(open_hi ? *v < hi : *v <= hi)) {
       std::ostringstream s;
       s << "expected a number" << range(lo, hi, open_hi) << unit << ", found " << *v << line_of(*n);
@@ -100,6 +102,8 @@ class Section {
     for (const auto& item : *a) {
       if (!(item.is_floating_point() || item.is_integer()))
         fail(key, "expected an array of numbers, found the element " + describe(item) + line_of(*n));
+      if (!std::isfinite(*item.value<double>()))
+        fail(key, "expected an array of finite numbers, found the element " + describe(item) + line_of(*n));
       out.push_back(*item.value<double>());
     }
     if (size && out.size() != size)
@@ -173,7 +177,7 @@ BoundarySpec Scene::boundary_for(const std::string& mesh_name, const std::string
 }
 
 Scene read_scene(const std::string& path) {
-  if (std::filesystem::is_directory(path)) throw InputError(path, "", "is a directory, expected a scene .toml file");
+  require_regular_file(path, 16u << 20, "a scene .toml file of at most 16 MiB");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "", "cannot open the scene file");
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -196,6 +200,9 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   Section top(path, "", &root,
               {"name", "description", "mesh", "chute", "model", "initial", "boundaries", "time", "numerics", "output"});
   sc.name = top.any_string("name", std::filesystem::path(path).stem().string());
+  if (const std::string why = invalid_name_reason(sc.name); !why.empty())
+    top.fail("name", "\"" + sc.name + "\" " + why + " (the name becomes file names: expected 1 to 100 of A-Z a-z 0-9 _ . -, "
+                     "not starting with . or -" + (root.contains("name") ? "" : "; the file's stem is the default, give name = ...") + ")");
   top.any_string("description", "");
 
   // [mesh]
@@ -207,6 +214,8 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
     mesh.fail("file", "expected a .msh or .geo file, found \"" + mesh_file + "\" (unknown mesh file extension '" + ext + "')");
   if (!std::filesystem::exists(sc.mesh_file))
     mesh.fail("file", "the mesh file \"" + mesh_file + "\" (resolved to " + sc.mesh_file + ") does not exist");
+  if (!std::filesystem::is_regular_file(sc.mesh_file))
+    mesh.fail("file", "the mesh file \"" + mesh_file + "\" (resolved to " + sc.mesh_file + ") is not a regular file");
   if (const toml::table* p = mesh.table("parameters")) {
     for (const auto& [key, node] : *p) {
       if (!(node.is_floating_point() || node.is_integer()))
@@ -301,6 +310,7 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
       if (!xy || xy->size() != 2 || !(*xy)[0].value<double>() || !(*xy)[1].value<double>())
         init.fail("points", "expected [[x, h], ...] pairs of numbers" + line_of(item));
       const double x = *(*xy)[0].value<double>(), h = *(*xy)[1].value<double>();
+      if (!std::isfinite(x) || !std::isfinite(h)) init.fail("points", "expected finite numbers" + line_of(item));
       if (h < 0) init.fail("points", "depths must be >= 0" + line_of(item));
       if (!ic.profile.empty() && x < ic.profile.back()[0]) init.fail("points", "x must increase" + line_of(item));
       ic.profile.push_back({x, h});
@@ -358,8 +368,16 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
   Section time(path, "time", sub(path, root, "time", true),
                {"end", "output_interval", "output_times", "max_steps", "min_time_step"});
   sc.end_time = time.number("end", 0.0, INFINITY, " s");
+  sc.output_interval_given = time.has("output_interval");
   sc.output_interval = time.number_or("output_interval", sc.end_time, 1e-12, INFINITY, " s");
+  if (sc.end_time / sc.output_interval > Scene::max_outputs)
+  {
+    std::ostringstream s;
+    s << "asks for " << sc.end_time / sc.output_interval << " outputs (end / output_interval), more than " << Scene::max_outputs;
+    time.fail("output_interval", s.str());
+  }
   sc.output_times = time.numbers("output_times");
+  if (sc.output_times.size() > Scene::max_outputs) time.fail("output_times", "more than " + std::to_string(Scene::max_outputs) + " times");
   for (double t : sc.output_times)
     if (t < 0 || t > sc.end_time) time.fail("output_times", "every time must lie in [0, end]; found " + std::to_string(t));
   sc.max_steps = static_cast<long>(time.number_or("max_steps", 1e8, 1.0, 1e15));
@@ -414,8 +432,12 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
       const std::string name = "output.probes[" + std::to_string(i++) + "]";
       if (!item.is_table()) throw InputError(path, name, "expected a table { name = ..., x = ..., y = ... }" + line_of(item));
       Section s(path, name, item.as_table(), {"name", "x", "y"});
-      sc.probes.push_back({s.any_string("name", "", true), s.number("x", -INFINITY, INFINITY, " m"),
-                           s.number_or("y", 0.0, -INFINITY, INFINITY, " m")});
+      const std::string probe = s.any_string("name", "", true);
+      if (const std::string why = invalid_name_reason(probe); !why.empty())
+        s.fail("name", "\"" + probe + "\" " + why + " (probe names head CSV columns: expected 1 to 100 of A-Z a-z 0-9 _ . -)");
+      for (const auto& other : sc.probes)
+        if (other.name == probe) s.fail("name", "\"" + probe + "\" is the name of an earlier probe (names must differ)");
+      sc.probes.push_back({probe, s.number("x", -INFINITY, INFINITY, " m"), s.number_or("y", 0.0, -INFINITY, INFINITY, " m")});
     }
   }
   return sc;

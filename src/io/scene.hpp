@@ -58,6 +58,8 @@ struct Scene {
   std::map<std::string, BoundarySpec> boundaries;  // mesh name -> kind (wall, outflow, inflow map to themselves)
   // time
   double end_time = 0, output_interval = 0;
+  bool output_interval_given = false;  // absent: output_interval = end (then extending end keeps the checkpoint's hash)
+  static constexpr std::size_t max_outputs = 100000;
   std::vector<double> output_times;
   long max_steps = 100000000;
   double min_time_step = 1e-10;

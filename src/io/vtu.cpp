@@ -8,6 +8,7 @@
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridWriter.h>
+#include <vtkErrorCode.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -15,18 +16,29 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/error.hpp"
+#include "common/files.hpp"
+
 namespace granfv {
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".part";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+namespace {
+
+// A VTK XML file is complete when it ends with its closing tag (VTK's writer can report success on
+// a full disk).
+bool ends_as_vtk_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) return false;
+  const std::streamoff size = f.tellg();
+  const std::string tag = "</VTKFile>";
+  if (size < static_cast<std::streamoff>(tag.size())) return false;
+  const std::streamoff tail = std::min<std::streamoff>(size, 32);
+  std::string end(static_cast<std::size_t>(tail), '\0');
+  f.seekg(size - tail);
+  f.read(end.data(), tail);
+  return f && end.find(tag) != std::string::npos;
 }
+
+}  // namespace
 
 struct VtuWriter::Grid {
   vtkNew<vtkUnstructuredGrid> grid;
@@ -84,9 +96,16 @@ void VtuWriter::write(const std::string& path, const std::vector<CellField>& fie
   writer->EncodeAppendedDataOff();  // raw binary
   writer->SetCompressorTypeToLZ4();  // several times faster than zlib to write; ParaView reads both
   const bool written = writer->Write() == 1;
+  const unsigned long error = writer->GetErrorCode();
   data->Initialize();  // no pointers into the caller's fields stay behind
-  if (!written) throw std::runtime_error("VTK could not write " + tmp);
-  std::filesystem::rename(tmp, path);
+  if (!written || error != 0 || !ends_as_vtk_file(tmp)) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw RunFailure("cannot write " + tmp + ": " +
+                     (error != 0 ? std::string(vtkErrorCode::GetStringFromErrorCode(error)) : std::string("the file is incomplete")) +
+                     " (a full disk?); the outputs before it are complete");
+  }
+  commit_file(tmp, path);
 }
 
 void PvdWriter::add(double time, const std::string& vtu_file_name) {

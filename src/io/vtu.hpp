@@ -46,7 +46,4 @@ class PvdWriter {
   std::vector<std::pair<double, std::string>> entries_;
 };
 
-// Writes text to path through a temporary file and a rename.
-void write_file_atomically(const std::string& path, const std::string& text);
-
 }  // namespace granfv

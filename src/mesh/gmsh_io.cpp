@@ -8,6 +8,7 @@
 #include <map>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -59,7 +60,8 @@ std::string gmsh_error() {
   return error.empty() ? "unknown gmsh error" : error;
 }
 
-void require_file(const std::string& path) {
+void require_file(const std::string& path, std::uintmax_t max_bytes) {
+  require_regular_file(path, max_bytes, "a readable mesh or .geo file");
   std::ifstream f(path);
   if (!f) throw InputError(path, "", "cannot open the file (expected a readable mesh or .geo file)");
 }
@@ -122,7 +124,7 @@ RawMesh extract(const std::string& source) {
 }  // namespace
 
 RawMesh read_msh(const std::string& path) {
-  require_file(path);
+  require_file(path, std::uintmax_t{4} << 30);
   GmshSession session({});
   try {
     gmsh::open(path);
@@ -134,7 +136,7 @@ RawMesh read_msh(const std::string& path) {
 
 RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out,
                  double msh_version) {
-  require_file(geo_path);
+  require_file(geo_path, 16u << 20);
   GmshSession session(parameters);
   try {
     gmsh::open(geo_path);

@@ -69,6 +69,21 @@ MeshCheck check_mesh(const RawMesh& raw) {
     problems.push_back("no triangles (expected a 2-D mesh of 3-node triangles)");
     return check;
   }
+  for (std::size_t i = 0; i < raw.nodes.size(); ++i) {
+    const auto& n = raw.nodes[i];
+    if (!(std::isfinite(n[0]) && std::isfinite(n[1]) && std::isfinite(n[2]))) {
+      std::ostringstream s;
+      s << "node " << i << " has a coordinate or bed elevation that is not a finite number: (" << n[0] << ", " << n[1] << ", " << n[2] << ")";
+      problems.push_back(s.str());
+      return check;
+    }
+  }
+  for (const auto& t : raw.triangles)
+    for (int v : t)
+      if (v < 0 || static_cast<std::size_t>(v) >= raw.nodes.size()) {
+        problems.push_back("a triangle refers to the node " + std::to_string(v) + ", which does not exist");
+        return check;
+      }
   const int nt = static_cast<int>(raw.triangles.size());
   // 1. degenerate triangles (zero projected area). Each surface of a .geo may be oriented either
   //    way, so each triangle is taken counter-clockwise; a fold then shows in step 2.

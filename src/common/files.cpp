@@ -1,0 +1,173 @@
+#include "common/files.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace granfv {
+
+namespace {
+
+std::string os_error(int err) { return std::strerror(err); }
+
+void remove_quietly(const std::string& path) {
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+}
+
+}  // namespace
+
+void sync_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw RunFailure("cannot reopen " + path + " to flush it to disk: " + os_error(errno));
+  const int rc = ::fsync(fd), err = errno;
+  ::close(fd);
+  if (rc != 0) throw RunFailure("cannot flush " + path + " to disk: " + os_error(err));
+}
+
+void commit_file(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    remove_quietly(tmp);
+    throw RunFailure("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  }
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".part";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw RunFailure("cannot write " + tmp + ": " + os_error(errno));
+  std::size_t done = 0;
+  int err = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    remove_quietly(tmp);
+    throw RunFailure("cannot write " + tmp + ": " + os_error(err) + " (the previous " + path + " is kept)");
+  }
+  commit_file(tmp, path);
+}
+
+void require_regular_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(path, "", "cannot open the file (expected " + what + ")");
+  if (std::filesystem::is_directory(status)) throw InputError(path, "", "is a directory, expected " + what);
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(path, "", "is not a regular file (a device, FIFO or socket?), expected " + what);
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(path, "", "cannot read its size: " + ec.message());
+  if (size > max_bytes) {
+    std::ostringstream s;
+    s << "is " << size << " bytes, more than the " << max_bytes << " bytes allowed for " << what;
+    throw InputError(path, "", s.str());
+  }
+}
+
+std::string invalid_name_reason(const std::string& name) {
+  if (name.empty()) return "is empty";
+  if (name.size() > 100) return "is longer than 100 characters";
+  if (name[0] == '.' || name[0] == '-') return "starts with '" + std::string(1, name[0]) + "'";
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
+    if (!ok) {
+      std::ostringstream s;
+      if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) s << "holds the byte 0x" << std::hex << (static_cast<unsigned>(c) & 0xff);
+      else s << "holds the character '" << c << "'";
+      return s.str();
+    }
+  }
+  return "";
+}
+
+bool is_scene_output(const std::string& f, const std::string& scene) {
+  for (const char* suffix : {".pvd", ".ckpt", "_last_good.vtu", "_interrupted.vtu", "_diagnostics.csv", "_probes.csv"})
+    if (f == scene + suffix) return true;
+  // NAME_NNNN.vtu: four or more digits
+  if (f.size() < scene.size() + 9 || f.compare(0, scene.size() + 1, scene + "_") != 0 || !f.ends_with(".vtu")) return false;
+  const std::string digits = f.substr(scene.size() + 1, f.size() - scene.size() - 5);
+  if (digits.size() < 4) return false;
+  for (char c : digits)
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
+void keep_rows_until(const std::string& csv, double time) {
+  std::ifstream in(csv, std::ios::binary);
+  if (!in) return;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string kept;
+  std::size_t pos = 0;
+  bool header = true;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) break;  // an incomplete last row
+    const std::string row = text.substr(pos, end + 1 - pos);
+    pos = end + 1;
+    if (header) {
+      kept += row;
+      header = false;
+      continue;
+    }
+    char* after = nullptr;
+    const double t = std::strtod(row.c_str(), &after);
+    if (after != row.c_str() && *after == ',' && t <= time + 1e-9 * std::max(1.0, std::abs(time))) kept += row;
+  }
+  if (kept != text) write_file_atomically(csv, kept);
+}
+
+OutputLock::OutputLock(const std::string& dir, const std::string& scene) {
+  const std::string path = (std::filesystem::path(dir) / (scene + ".lock")).string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(path, "", "cannot create the run's lock file: " + os_error(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    throw InputError(dir, "", "another granfv run of scene " + scene + " (process " + holder +
+                                  ") is writing into this folder; wait for it to end or give another --out");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) == 0) {
+    const ssize_t ignored = ::pwrite(fd_, pid.data(), pid.size(), 0);
+    (void)ignored;
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+OutputLock& OutputLock::operator=(OutputLock&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.fd_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+}  // namespace granfv
