@@ -39,6 +39,8 @@ add_library(granfv_core
   src/chute/profile.cpp
   src/mesh/mesh.cpp
   src/mesh/gmsh_io.cpp
+  src/mesh/geo_guard.cpp
+  src/mesh/mesh_process.cpp
   src/scheme/options.cpp
   src/solver/solver.cpp
   src/io/scene.cpp

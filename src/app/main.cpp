@@ -1,7 +1,9 @@
 // granfv: the command-line front (SPEC §6).
-//   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]...
-//   granfv info MSH
+//   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]... [MESHING]
+//   granfv info MSH [MESHING]
 //   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet] [-setnumber NAME VALUE]... [--all-cells]
+//              [MESHING]
+//   MESHING: [--trust-geo] [--mesh-time-limit S] [--max-triangles N] (mesh/geo_guard.hpp, mesh/mesh_process.hpp)
 //   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--limiter L] [--json FILE]
 //   granfv verify [CASE] [--size H] [--variant NAME] [--dry-depth D] [--speed-limit-depth D]
 //                 [--desingularisation-depth D] [--threads N] [--csv]
@@ -25,7 +27,9 @@
 #include "common/error.hpp"
 #include "common/interrupt.hpp"
 #include "io/scene.hpp"
+#include "mesh/geo_guard.hpp"
 #include "mesh/gmsh_io.hpp"
+#include "mesh/mesh_process.hpp"
 #include "mesh/mesh.hpp"
 #include "models/dry.hpp"
 #include "models/mixture.hpp"
@@ -197,6 +201,13 @@ int command_verify_list() {
   return 0;
 }
 
+// This program's own file, for the mesh worker (/proc/self/exe, resolved).
+std::string self_executable() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("/proc/self/exe") : p.string();
+}
+
 // -setnumber NAME VALUE: sets (or adds) a gmsh parameter
 void set_parameter(GeoParameters& params, const std::string& name, const std::string& text) {
   double value;
@@ -207,6 +218,7 @@ void set_parameter(GeoParameters& params, const std::string& name, const std::st
   } catch (const std::exception&) {
     throw InputError("command line", "-setnumber " + name, "expected a number, found \"" + text + "\"");
   }
+  if (!std::isfinite(value)) throw InputError("command line", "-setnumber " + name, "expected a finite number, found " + text);
   for (auto& [key, v] : params)
     if (key == name) {
       v = value;
@@ -235,9 +247,33 @@ int main(int argc, char** argv) {
   mesh->add_option("-o,--output", msh, "the .msh to write (default: meshes/<name>.msh)");
   mesh->add_option("--setnumber", setnumber, "NAME VALUE: override a DefineConstant")->expected(2)->take_all()->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+  // shared by the commands that mesh a .geo
+  bool trust_geo = false;
+  MeshLimits limits;
+  auto mesh_options = [&](CLI::App* sub) {
+    sub->add_flag("--trust-geo", trust_geo, "let the .geo run commands and read or write any file (off: refused)");
+    sub->add_option("--mesh-time-limit", limits.seconds, "wall-time limit of meshing a .geo [s]")->check(CLI::Range(0.1, 1e6));
+    sub->add_option("--max-triangles", limits.max_triangles, "the most triangles a mesh may have")->check(CLI::Range(1, 2000000000));
+  };
+  mesh_options(mesh);
+
+  // the child that meshes a .geo (mesh/mesh_process.hpp); not for users
+  auto* worker = app.add_subcommand("mesh-worker", "")->group("");
+  std::string worker_geo, worker_result, worker_msh;
+  double worker_msh_version = 4.1;
+  std::vector<std::string> worker_setnumber;
+  worker->add_option("geo", worker_geo)->required();
+  worker->add_option("result", worker_result)->required();
+  worker->add_option("--msh", worker_msh);
+  worker->add_option("--msh-version", worker_msh_version);
+  worker->add_option("--setnumber", worker_setnumber)->expected(2)->take_all()->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  worker->add_option("--max-triangles", limits.max_triangles);
+  worker->add_flag("--trust-geo", trust_geo);
+
   auto* info = app.add_subcommand("info", "counts, sizes, bed range, boundary names and the validation verdict");
   std::string info_path;
   info->add_option("mesh", info_path, "a .msh (or .geo) file")->required();
+  mesh_options(info);
 
   auto* run = app.add_subcommand("run", "run a scene");
   std::string scene_path, out_dir;
@@ -254,6 +290,7 @@ int main(int argc, char** argv) {
       ->expected(2)->take_all()->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   bool all_cells = false;
   run->add_flag("--all-cells", all_cells, "compute every cell every step ([numerics] active_set = false)");
+  mesh_options(run);
 
   auto* bench = app.add_subcommand("bench", "ns per cell-step of the dry model on a fully wet square");
   double bench_cells = 200000;
@@ -300,15 +337,28 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "granfv: error: command line: -setnumber: expected NAME VALUE pairs, found an odd number of words\n");
     return 2;
   }
-  if (*run || *mesh || *info) install_stop_handlers();  // a signal at any moment is seen
+  set_geo_trusted(trust_geo);
+  set_mesh_limits(limits);
+  if (*run || *mesh || *info) {
+    install_stop_handlers();  // a signal at any moment is seen
+    use_mesh_worker(self_executable());
+  }
   try {
+    if (*worker) {  // mesh in this process, send the triangulation back (the .geo is checked by the parent)
+      GeoParameters params;
+      for (std::size_t i = 0; i + 1 < worker_setnumber.size(); i += 2)
+        set_parameter(params, worker_setnumber[i], worker_setnumber[i + 1]);
+      write_raw_mesh(worker_result, mesh_geo_in_process(worker_geo, params, worker_msh, worker_msh_version));
+      return 0;
+    }
     if (*mesh) {
       GeoParameters params;
       for (std::size_t i = 0; i + 1 < setnumber.size(); i += 2) set_parameter(params, setnumber[i], setnumber[i + 1]);
       if (msh.empty()) msh = "meshes/" + std::filesystem::path(geo).stem().string() + ".msh";
-      const RawMesh raw = mesh_geo(geo, params);
-      const Mesh m = build_mesh(raw);  // validate before writing
-      mesh_geo(geo, params, msh);
+      if (std::filesystem::path(geo).extension() != ".geo")
+        throw InputError(geo, "", "expected a .geo file to mesh (found the extension '" + std::filesystem::path(geo).extension().string() + "')");
+      const RawMesh raw = mesh_geo(geo, params, msh);  // writes only a valid mesh
+      const Mesh m = build_mesh(raw);
       std::printf("%s: %d triangles, %zu nodes -> %s\n", geo.c_str(), m.n_cells, m.node_x.size(), msh.c_str());
       return 0;
     }
@@ -322,6 +372,8 @@ int main(int argc, char** argv) {
     if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_limiter, bench_json);
     if (*run) {
       Scene scene = read_scene(scene_path);
+      if (!run_setnumber.empty() && std::filesystem::path(scene.mesh_file).extension() != ".geo")
+        throw InputError("command line", "-setnumber", "the scene's mesh " + scene.mesh_file + " is not a .geo file, so it has no parameters to set");
       for (std::size_t i = 0; i + 1 < run_setnumber.size(); i += 2)
         set_parameter(scene.geo_parameters, run_setnumber[i], run_setnumber[i + 1]);
       if (all_cells) scene.numerics.active_set = false;

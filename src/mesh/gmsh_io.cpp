@@ -9,6 +9,8 @@
 
 #include "common/error.hpp"
 #include "common/files.hpp"
+#include "mesh/geo_guard.hpp"
+#include "mesh/mesh_process.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -134,9 +136,8 @@ RawMesh read_msh(const std::string& path) {
   return extract(path);
 }
 
-RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out,
-                 double msh_version) {
-  require_file(geo_path, 16u << 20);
+RawMesh mesh_geo_in_process(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_tmp,
+                            double msh_version) {
   GmshSession session(parameters);
   try {
     gmsh::open(geo_path);
@@ -145,18 +146,53 @@ RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, c
     throw InputError(geo_path, "", "gmsh failed to mesh it: " + gmsh_error());
   }
   RawMesh raw = extract(geo_path);
-  if (!msh_out.empty()) {
-    const std::filesystem::path out(msh_out);
-    const std::string tmp = msh_out + ".part.msh";
+  if (raw.triangles.size() > mesh_limits().max_triangles)
+    throw InputError(geo_path, "", "the mesh has " + std::to_string(raw.triangles.size()) + " triangles, more than the limit of " +
+                                       std::to_string(mesh_limits().max_triangles) + " (--max-triangles)");
+  if (!msh_tmp.empty()) {
     try {
-      if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
       gmsh::option::setNumber("Mesh.MshFileVersion", msh_version);
-      gmsh::write(tmp);
-      std::filesystem::rename(tmp, msh_out);
+      gmsh::write(msh_tmp);
     } catch (...) {
+      throw InputError(msh_tmp, "", "gmsh cannot write the mesh: " + gmsh_error());
+    }
+  }
+  return raw;
+}
+
+RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out,
+                 double msh_version) {
+  require_file(geo_path, 16u << 20);
+  if (!geo_trusted()) {
+    const GeoScript script = check_geo_script(geo_path);
+    for (const auto& [name, value] : parameters)
+      if (!script.parameters.count(name)) {
+        std::string declared;
+        for (const auto& d : script.parameters) declared += (declared.empty() ? "" : ", ") + d;
+        throw InputError(geo_path, "parameter " + name,
+                         "the .geo declares no DefineConstant of that name, so setting it ([mesh.parameters] or -setnumber) "
+                         "would do nothing (declared: " + (declared.empty() ? "none" : declared) + ")");
+      }
+  }
+  const TempDirectory tmp;
+  const std::string msh_tmp = msh_out.empty() ? "" : tmp.file("mesh.msh");
+  RawMesh raw = mesh_worker().empty() ? mesh_geo_in_process(geo_path, parameters, msh_tmp, msh_version)
+                                      : mesh_geo_in_child(geo_path, parameters, msh_tmp, msh_version);
+  if (raw.triangles.size() > mesh_limits().max_triangles)
+    throw InputError(geo_path, "", "the mesh has " + std::to_string(raw.triangles.size()) + " triangles, more than the limit of " +
+                                       std::to_string(mesh_limits().max_triangles) + " (--max-triangles)");
+  if (!msh_out.empty()) {  // only a valid mesh is written, whole or not at all
+    require_valid_mesh(raw);
+    const std::filesystem::path out(msh_out);
+    const std::string part = msh_out + ".part";
+    std::error_code ec;
+    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
+    if (!ec) std::filesystem::copy_file(msh_tmp, part, std::filesystem::copy_options::overwrite_existing, ec);
+    if (!ec) std::filesystem::rename(part, msh_out, ec);
+    if (ec) {
       std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw InputError(msh_out, "", "cannot write the mesh file (is the directory writable?)");
+      std::filesystem::remove(part, ignored);
+      throw InputError(msh_out, "", "cannot write the mesh file: " + ec.message());
     }
   }
   return raw;

@@ -17,10 +17,17 @@ using GeoParameters = std::vector<std::pair<std::string, double>>;  // gmsh -set
 RawMesh read_msh(const std::string& path);
 
 // Meshes a .geo file in 2-D with the given parameters (DefineConstant overrides) and returns
-// the triangulation; writes it to msh_out when that is not empty (in the given .msh format
-// version, 4.1 or 2.2; written to a temporary name, then renamed).
+// the triangulation; writes it to msh_out when that is not empty and the mesh is valid (in the
+// given .msh format version, 4.1 or 2.2; written to a temporary name, then renamed). The .geo is
+// checked first (mesh/geo_guard.hpp: no commands that run programs or touch files; every
+// parameter a DefineConstant of the file); meshing runs in a child process once
+// use_mesh_worker is set (mesh/mesh_process.hpp), within the limits of set_mesh_limits.
 RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out = "",
                  double msh_version = 4.1);
+
+// The meshing itself, in this process, with no checks of the .geo: for the mesh worker.
+RawMesh mesh_geo_in_process(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_tmp,
+                            double msh_version);
 
 // Either of the above, by the file's extension.
 RawMesh load_mesh(const std::string& path, const GeoParameters& parameters = {});

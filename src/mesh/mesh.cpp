@@ -171,13 +171,17 @@ MeshCheck check_mesh(const RawMesh& raw) {
   return check;
 }
 
-Mesh build_mesh(const RawMesh& raw, bool renumber) {
+void require_valid_mesh(const RawMesh& raw) {
   const MeshCheck check = check_mesh(raw);
   if (!check.ok()) {
     std::string all = "invalid mesh:";
     for (const auto& p : check.problems) all += "\n  - " + p;
     throw InputError(raw.source, "", all);
   }
+}
+
+Mesh build_mesh(const RawMesh& raw, bool renumber) {
+  require_valid_mesh(raw);
   const int nt = static_cast<int>(raw.triangles.size());
   const std::vector<std::array<int, 3>> tris = counter_clockwise(raw);
   // cell order: Hilbert curve of the centroids

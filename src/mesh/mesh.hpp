@@ -52,5 +52,7 @@ struct MeshCheck {  // a validation verdict: empty problems means valid
 // edge named. Throws InputError naming the file and the first problems found.
 Mesh build_mesh(const RawMesh& raw, bool renumber = true);
 MeshCheck check_mesh(const RawMesh& raw);
+// Throws InputError naming the mesh's source and listing every problem check_mesh finds.
+void require_valid_mesh(const RawMesh& raw);
 
 }  // namespace granfv

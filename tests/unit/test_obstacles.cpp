@@ -8,6 +8,7 @@
 #include <random>
 
 #include "common/error.hpp"
+#include "mesh/geo_guard.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "mesh/mesh.hpp"
 #include "test_support.hpp"
@@ -94,7 +95,12 @@ TEST(Obstacles, EveryShippedGeoMeshesAndValidates) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(test::source_path("geo"))) {
     if (entry.path().extension() != ".geo") continue;
-    const Mesh m = build_mesh(mesh_geo(entry.path().string(), coarse));  // throws if invalid
+    // the coarse sizes where the file has them (the flume strip is sized by cell_length)
+    const auto declared = check_geo_script(entry.path().string()).parameters;
+    GeoParameters sizes;
+    for (const auto& p : coarse)
+      if (declared.count(p.first)) sizes.push_back(p);
+    const Mesh m = build_mesh(mesh_geo(entry.path().string(), sizes));  // throws if invalid
     EXPECT_GT(m.n_cells, 100) << entry.path();
     ++count;
   }

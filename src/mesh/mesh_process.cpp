@@ -1,0 +1,190 @@
+#include "mesh/mesh_process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "common/error.hpp"
+#include "common/interrupt.hpp"
+#include "mesh/geo_guard.hpp"
+
+namespace granfv {
+namespace {
+
+std::string worker_executable;
+MeshLimits limits_now;
+
+constexpr char raw_magic[8] = {'G', 'R', 'A', 'N', 'F', 'V', 'R', '1'};
+
+std::string read_text(const std::string& path, std::size_t max_bytes) {
+  std::ifstream f(path, std::ios::binary);
+  std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (s.size() > max_bytes) s.resize(max_bytes);
+  return s;
+}
+
+}  // namespace
+
+void use_mesh_worker(const std::string& executable) { worker_executable = executable; }
+const std::string& mesh_worker() { return worker_executable; }
+void set_mesh_limits(const MeshLimits& limits) { limits_now = limits; }
+const MeshLimits& mesh_limits() { return limits_now; }
+
+TempDirectory::TempDirectory() {
+  const char* base = std::getenv("TMPDIR");
+  std::string pattern = std::string(base && *base ? base : "/tmp") + "/granfv-mesh-XXXXXX";
+  std::vector<char> buf(pattern.begin(), pattern.end());
+  buf.push_back('\0');
+  if (!::mkdtemp(buf.data())) throw InputError(pattern, "", std::string("cannot create a temporary directory: ") + std::strerror(errno));
+  path_ = buf.data();
+}
+
+TempDirectory::~TempDirectory() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+void write_raw_mesh(const std::string& path, const RawMesh& raw) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  auto put = [&](const void* p, std::size_t n) { f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n)); };
+  auto count = [&](std::size_t n) {
+    const std::uint64_t v = n;
+    put(&v, sizeof v);
+  };
+  put(raw_magic, sizeof raw_magic);
+  count(raw.nodes.size()), put(raw.nodes.data(), raw.nodes.size() * sizeof raw.nodes[0]);
+  count(raw.triangles.size()), put(raw.triangles.data(), raw.triangles.size() * sizeof raw.triangles[0]);
+  count(raw.boundary_edges.size()), put(raw.boundary_edges.data(), raw.boundary_edges.size() * sizeof raw.boundary_edges[0]);
+  count(raw.boundary_names.size());
+  for (const auto& n : raw.boundary_names) count(n.size()), put(n.data(), n.size());
+  f.close();
+  if (!f) throw InputError(path, "", "cannot write the mesh worker's result");
+}
+
+RawMesh read_raw_mesh(const std::string& path, const std::string& source) {
+  std::ifstream f(path, std::ios::binary);
+  const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::size_t pos = 0;
+  auto get = [&](void* p, std::size_t n) {
+    if (n > data.size() - pos) throw InputError(source, "", "the mesh worker's result is truncated");
+    std::memcpy(p, data.data() + pos, n);
+    pos += n;
+  };
+  auto count = [&](std::size_t item) {
+    std::uint64_t v;
+    get(&v, sizeof v);
+    if (v > (data.size() - pos) / item) throw InputError(source, "", "the mesh worker's result is truncated");
+    return static_cast<std::size_t>(v);
+  };
+  char m[8];
+  get(m, 8);
+  if (std::memcmp(m, raw_magic, 8) != 0) throw InputError(source, "", "the mesh worker's result is not a mesh");
+  RawMesh raw;
+  raw.source = source;
+  raw.nodes.resize(count(sizeof raw.nodes[0])), get(raw.nodes.data(), raw.nodes.size() * sizeof raw.nodes[0]);
+  raw.triangles.resize(count(sizeof raw.triangles[0])), get(raw.triangles.data(), raw.triangles.size() * sizeof raw.triangles[0]);
+  raw.boundary_edges.resize(count(sizeof raw.boundary_edges[0]));
+  get(raw.boundary_edges.data(), raw.boundary_edges.size() * sizeof raw.boundary_edges[0]);
+  raw.boundary_names.resize(count(8));
+  for (auto& n : raw.boundary_names) {
+    n.resize(count(1));
+    get(n.data(), n.size());
+  }
+  return raw;
+}
+
+RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameters, const std::string& msh_tmp,
+                          double msh_version) {
+  const TempDirectory tmp;
+  const std::string result = tmp.file("mesh.raw"), log = tmp.file("stderr");
+  std::vector<std::string> args = {worker_executable, "mesh-worker", geo, result, "--max-triangles",
+                                   std::to_string(limits_now.max_triangles)};
+  if (!msh_tmp.empty()) {
+    std::ostringstream v;
+    v.precision(17);
+    v << msh_version;
+    args.insert(args.end(), {"--msh", msh_tmp, "--msh-version", v.str()});
+  }
+  for (const auto& [name, value] : parameters) {
+    std::ostringstream v;
+    v.precision(17);
+    v << value;
+    args.insert(args.end(), {"--setnumber", name, v.str()});
+  }
+  if (geo_trusted()) args.push_back("--trust-geo");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  // memory: three quarters of the machine (gmsh then fails with bad_alloc, reported by the child)
+  const double memory = 0.75 * static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+
+  const pid_t pid = ::fork();
+  if (pid < 0) throw InputError(geo, "", std::string("cannot start the mesh worker: ") + std::strerror(errno));
+  if (pid == 0) {  // the child: only async-signal-safe calls until exec
+    ::setpgid(0, 0);  // its own group: a program it starts (--trust-geo) goes with it
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (fd >= 0) ::dup2(fd, STDERR_FILENO), ::dup2(fd, STDOUT_FILENO);
+#if !defined(__SANITIZE_ADDRESS__)
+    if (memory > 0) {
+      struct rlimit lim;
+      lim.rlim_cur = lim.rlim_max = static_cast<rlim_t>(memory);
+      ::setrlimit(RLIMIT_AS, &lim);
+    }
+#endif
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) throw InputError(geo, "", std::string("lost the mesh worker: ") + std::strerror(errno));
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const bool stop = stop_requested() != 0, late = elapsed > limits_now.seconds;
+    if (stop || late) {
+      ::kill(-pid, SIGKILL);
+      ::kill(pid, SIGKILL);
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      if (stop) throw Interrupted("interrupted while meshing " + geo + "; nothing written");
+      std::ostringstream s;
+      s << "meshing took longer than the limit of " << limits_now.seconds
+        << " s (--mesh-time-limit): a mesh size far too small for the domain, or an endless loop in the .geo?";
+      throw InputError(geo, "", s.str());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1 ? 2 : 20));
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    if (!std::filesystem::exists(result))
+      throw InputError(geo, "", "gmsh ended without a mesh (an Exit in the .geo?)");
+    return read_raw_mesh(result, geo);
+  }
+  std::string message = read_text(log, 4000);
+  const std::string prefix = "granfv: error: ";
+  const std::size_t at = message.rfind(prefix);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && at != std::string::npos) {
+    message = message.substr(at + prefix.size());
+    while (!message.empty() && message.back() == '\n') message.pop_back();
+    throw InputError(message);
+  }
+  std::ostringstream s;
+  if (WIFSIGNALED(status)) s << "gmsh died with signal " << WTERMSIG(status) << " (" << ::strsignal(WTERMSIG(status)) << ") while meshing it";
+  else s << "the mesh worker failed with exit code " << WEXITSTATUS(status);
+  while (!message.empty() && message.back() == '\n') message.pop_back();
+  if (!message.empty()) s << ": " << message;
+  throw InputError(geo, "", s.str());
+}
+
+}  // namespace granfv
