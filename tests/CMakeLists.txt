@@ -19,13 +19,27 @@ set_tests_properties(active_set_demo PROPERTIES LABELS verification)
 add_test(NAME bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_corpus.sh $<TARGET_FILE:granfv>)
 set_tests_properties(bad_inputs PROPERTIES LABELS unit)
 
+# The hostile corpus (docs/robustness.md) and a disk that fills mid-run (skipped without mount rights)
+add_test(NAME hostile COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile.py $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
+set_tests_properties(hostile PROPERTIES LABELS unit)
+add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/full_disk.sh $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
+set_tests_properties(full_disk PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # Fuzz targets (clang's libFuzzer): cmake -DCMAKE_CXX_COMPILER=clang++ -DGRANFV_FUZZ=ON; run by tools/fuzz
 if(GRANFV_FUZZ)
-  foreach(target fuzz_scene fuzz_mesh)
+  # only the readers under test (a short sanitizer build): scene, mesh validation, checkpoint
+  add_library(granfv_readers STATIC
+    ${CMAKE_SOURCE_DIR}/src/io/scene.cpp ${CMAKE_SOURCE_DIR}/src/io/checkpoint.cpp
+    ${CMAKE_SOURCE_DIR}/src/scheme/options.cpp ${CMAKE_SOURCE_DIR}/src/common/files.cpp
+    ${CMAKE_SOURCE_DIR}/src/common/interrupt.cpp ${CMAKE_SOURCE_DIR}/src/mesh/mesh.cpp
+    ${CMAKE_SOURCE_DIR}/src/mesh/mesh_process.cpp ${CMAKE_SOURCE_DIR}/src/mesh/geo_guard.cpp)
+  target_include_directories(granfv_readers PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(granfv_readers PUBLIC tomlplusplus::tomlplusplus)
+  foreach(target fuzz_scene fuzz_mesh fuzz_checkpoint)
     add_executable(${target} fuzz/${target}.cpp)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(${target} PRIVATE granfv_core)
+    target_link_libraries(${target} PRIVATE granfv_readers)
     target_compile_definitions(${target} PRIVATE GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
 endif()

@@ -412,25 +412,20 @@ class Run {
     }
   }
 
-  // Diagnostics and probes: complete lines, flushed one by one (a killed run leaves whole lines).
+  // Diagnostics and probes: whole rows, one write each (a killed run or a full disk leaves whole rows).
   void open_series(bool append) {
-    const auto mode = append ? std::ios::app : std::ios::trunc;
-    diag_.open(base_ + "_diagnostics.csv", std::ios::out | mode);
-    if (!diag_) throw RunFailure("cannot open " + base_ + "_diagnostics.csv for writing");
-    if (!append) diag_ << "t,dt,mass,solid_mass,kinetic_energy,max_speed,front_x,active_cells,wall_s\n";
-    diag_.precision(12);
+    diag_ = RowFile(base_ + "_diagnostics.csv", append);
+    if (!append) diag_.write("t,dt,mass,solid_mass,kinetic_energy,max_speed,front_x,active_cells,wall_s\n");
     if (!sc_.probes.empty()) {
-      probes_.open(base_ + "_probes.csv", std::ios::out | mode);
-      if (!probes_) throw RunFailure("cannot open " + base_ + "_probes.csv for writing");
+      probes_ = RowFile(base_ + "_probes.csv", append);
       if (!append) {
-        probes_ << "t";
+        std::string header = "t";
         for (const auto& p : sc_.probes) {
-          probes_ << "," << p.name << "_h," << p.name << "_u," << p.name << "_v";
-          for (const char* f : Model::output_names) probes_ << "," << p.name << "_" << f;
+          header += "," + p.name + "_h," + p.name + "_u," + p.name + "_v";
+          for (const char* f : Model::output_names) header += "," + p.name + "_" + f;
         }
-        probes_ << "\n";
+        probes_.write(header + "\n");
       }
-      probes_.precision(10);
     }
     clock_start_ = std::chrono::steady_clock::now();
   }
@@ -558,8 +553,7 @@ class Run {
     line.precision(12);
     line << solver_.time << "," << dt << "," << st.mass << "," << st.solid << "," << st.ke << "," << st.vmax << ","
          << (std::isfinite(st.front) ? st.front : 0.0) << "," << active << "," << wall << "\n";
-    diag_ << line.str() << std::flush;
-    if (!diag_) throw RunFailure("cannot write " + base_ + "_diagnostics.csv (a full disk?)");
+    diag_.write(line.str());
     if (probes_.is_open()) {
       std::ostringstream p;
       p.precision(10);
@@ -575,8 +569,7 @@ class Run {
         }
       }
       p << "\n";
-      probes_ << p.str() << std::flush;
-      if (!probes_) throw RunFailure("cannot write " + base_ + "_probes.csv (a full disk?)");
+      probes_.write(p.str());
     }
     writing_ = false;
   }
@@ -596,7 +589,7 @@ class Run {
   std::unique_ptr<PvdWriter> pvd_;
   OutputLock lock_;
   bool writing_ = false;  // a write is under way (or failed)
-  std::ofstream diag_, probes_;
+  RowFile diag_, probes_;
   std::chrono::steady_clock::time_point clock_start_;
   RunSummary sum_;
   Stats step_stats_;

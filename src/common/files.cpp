@@ -136,6 +136,41 @@ void keep_rows_until(const std::string& csv, double time) {
   if (kept != text) write_file_atomically(csv, kept);
 }
 
+RowFile::RowFile(const std::string& path, bool append) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
+  if (fd_ < 0) throw RunFailure("cannot open " + path + " for writing: " + os_error(errno));
+}
+
+RowFile::~RowFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+RowFile& RowFile::operator=(RowFile&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = std::move(o.path_);
+    fd_ = o.fd_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+void RowFile::write(const std::string& rows) {
+  const off_t start = ::lseek(fd_, 0, SEEK_END);
+  std::size_t done = 0;
+  while (done < rows.size()) {
+    const ssize_t n = ::write(fd_, rows.data() + done, rows.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      if (start >= 0 && ::ftruncate(fd_, start) != 0) {  // the partial row out again
+      }
+      throw RunFailure("cannot write " + path_ + ": " + os_error(err) + " (its complete rows are kept)");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 OutputLock::OutputLock(const std::string& dir, const std::string& scene) {
   const std::string path = (std::filesystem::path(dir) / (scene + ".lock")).string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);

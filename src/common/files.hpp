@@ -30,6 +30,25 @@ bool is_scene_output(const std::string& file, const std::string& scene);
 // killed after its checkpoint wrote rows that its restart writes again.
 void keep_rows_until(const std::string& csv, double time);
 
+// A CSV series written a whole row at a time: a row the disk refuses in part is cut off again
+// (the file keeps only complete rows) and RunFailure is thrown.
+class RowFile {
+ public:
+  RowFile() = default;
+  RowFile(const std::string& path, bool append);  // throws RunFailure when it cannot open
+  ~RowFile();
+  RowFile(RowFile&& o) noexcept : path_(std::move(o.path_)), fd_(o.fd_) { o.fd_ = -1; }
+  RowFile& operator=(RowFile&& o) noexcept;
+  RowFile(const RowFile&) = delete;
+  RowFile& operator=(const RowFile&) = delete;
+  void write(const std::string& rows);
+  bool is_open() const { return fd_ >= 0; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 // An advisory lock (flock) on DIR/SCENE.lock for the lifetime of the object: a second run of the
 // same scene into the same folder is refused with InputError; other scenes are not affected.
 class OutputLock {

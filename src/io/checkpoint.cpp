@@ -1,5 +1,6 @@
 #include "io/checkpoint.hpp"
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -94,9 +95,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& ck) {
     f.write(reinterpret_cast<const char*>(&sum), sizeof sum);
     f.close();
     if (!f) {
+      const int err = errno;
       std::error_code ignored;
       std::filesystem::remove(tmp, ignored);
-      throw RunFailure("cannot write the checkpoint " + tmp + " (a full disk?); the previous checkpoint " + path + " is kept");
+      throw RunFailure("cannot write the checkpoint " + tmp + ": " + (err ? std::strerror(err) : "write error"));
     }
   }
   sync_file(tmp);
@@ -108,6 +110,10 @@ Checkpoint read_checkpoint(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "", "cannot open the checkpoint");
   std::vector<char> data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return parse_checkpoint(std::move(data), path);
+}
+
+Checkpoint parse_checkpoint(std::vector<char> data, const std::string& path) {
   if (data.size() < sizeof magic + 8 || std::memcmp(data.data(), magic, sizeof magic) != 0)
     throw InputError(path, "", "not a granfv checkpoint (expected the header GRANFVC1)");
   std::uint64_t stored;

@@ -23,6 +23,8 @@ struct Checkpoint {
 void write_checkpoint(const std::string& path, const Checkpoint& ck);
 // Throws InputError naming the file for an unreadable, truncated or corrupt checkpoint.
 Checkpoint read_checkpoint(const std::string& path);
+// The same from the file's bytes (path names it in messages).
+Checkpoint parse_checkpoint(std::vector<char> data, const std::string& path);
 
 // FNV-1a, 64 bit: for scene hashes and checksums.
 class Hasher {

@@ -84,6 +84,13 @@ MeshCheck check_mesh(const RawMesh& raw) {
         problems.push_back("a triangle refers to the node " + std::to_string(v) + ", which does not exist");
         return check;
       }
+  for (const auto& be : raw.boundary_edges)
+    if (be.a < 0 || be.b < 0 || static_cast<std::size_t>(be.a) >= raw.nodes.size() ||
+        static_cast<std::size_t>(be.b) >= raw.nodes.size() || be.name < 0 ||
+        static_cast<std::size_t>(be.name) >= raw.boundary_names.size()) {
+      problems.push_back("a boundary edge refers to a node or a boundary name that does not exist");
+      return check;
+    }
   const int nt = static_cast<int>(raw.triangles.size());
   // 1. degenerate triangles (zero projected area). Each surface of a .geo may be oriented either
   //    way, so each triangle is taken counter-clockwise; a fold then shows in step 2.

@@ -57,7 +57,9 @@ TempDirectory::~TempDirectory() {
 
 void write_raw_mesh(const std::string& path, const RawMesh& raw) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  auto put = [&](const void* p, std::size_t n) { f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n)); };
+  auto put = [&](const void* p, std::size_t n) {
+    if (n > 0) f.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+  };
   auto count = [&](std::size_t n) {
     const std::uint64_t v = n;
     put(&v, sizeof v);
@@ -74,9 +76,13 @@ void write_raw_mesh(const std::string& path, const RawMesh& raw) {
 
 RawMesh read_raw_mesh(const std::string& path, const std::string& source) {
   std::ifstream f(path, std::ios::binary);
-  const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return parse_raw_mesh(std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>()), source);
+}
+
+RawMesh parse_raw_mesh(const std::string& data, const std::string& source) {
   std::size_t pos = 0;
   auto get = [&](void* p, std::size_t n) {
+    if (n == 0) return;
     if (n > data.size() - pos) throw InputError(source, "", "the mesh worker's result is truncated");
     std::memcpy(p, data.data() + pos, n);
     pos += n;

@@ -32,6 +32,7 @@ RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameter
 // The RawMesh file between worker and parent.
 void write_raw_mesh(const std::string& path, const RawMesh& raw);
 RawMesh read_raw_mesh(const std::string& path, const std::string& source);
+RawMesh parse_raw_mesh(const std::string& data, const std::string& source);
 
 // A fresh private directory under $TMPDIR (or /tmp), removed with everything in it at the end.
 class TempDirectory {

@@ -1,15 +1,25 @@
-// libFuzzer target: bytes as a triangulation (node coordinates, triangles, boundary edges).
-// check_mesh and build_mesh must either accept it or reject it with InputError; indices are
-// kept in range (an out-of-range index is the reader's job, not validation's).
+// libFuzzer target: the mesh reader granfv owns. Bytes as the mesh worker's RawMesh file
+// (parse_raw_mesh), then, whatever it returns, through check_mesh and build_mesh; and bytes as a
+// small triangulation with indices in range. Each must either accept its input or throw
+// InputError. (gmsh's own .msh parser is not granfv's code and is not instrumented here.)
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 #include "common/error.hpp"
 #include "mesh/mesh.hpp"
+#include "mesh/mesh_process.hpp"
+#include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 2) return 0;
+  try {
+    std::string file = "GRANFVR1";
+    file.append(reinterpret_cast<const char*>(data), size);
+    const granfv::RawMesh parsed = granfv::parse_raw_mesh(file, "fuzz.raw");
+    if (granfv::check_mesh(parsed).ok()) granfv::build_mesh(parsed);
+  } catch (const granfv::InputError&) {
+  }
   const int nodes = 3 + data[0] % 29, tris = data[1] % 41;
   std::size_t pos = 2;
   auto byte = [&]() -> std::uint8_t { return pos < size ? data[pos++] : 0; };
