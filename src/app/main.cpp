@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
   std::string worker_geo, worker_result, worker_msh;
   double worker_msh_version = 4.1;
   std::vector<std::string> worker_setnumber;
-  worker->add_option("geo", worker_geo)->required();
+  worker->add_option("mesh", worker_geo)->required();  // a .geo to mesh or a .msh to read
   worker->add_option("result", worker_result)->required();
   worker->add_option("--msh", worker_msh);
   worker->add_option("--msh-version", worker_msh_version);
@@ -345,10 +345,13 @@ int main(int argc, char** argv) {
   }
   try {
     if (*worker) {  // mesh in this process, send the triangulation back (the .geo is checked by the parent)
+      show_gmsh_errors(true);
       GeoParameters params;
       for (std::size_t i = 0; i + 1 < worker_setnumber.size(); i += 2)
         set_parameter(params, worker_setnumber[i], worker_setnumber[i + 1]);
-      write_raw_mesh(worker_result, mesh_geo_in_process(worker_geo, params, worker_msh, worker_msh_version));
+      write_raw_mesh(worker_result, std::filesystem::path(worker_geo).extension() == ".msh"
+                                        ? read_msh(worker_geo)
+                                        : mesh_geo_in_process(worker_geo, params, worker_msh, worker_msh_version));
       return 0;
     }
     if (*mesh) {

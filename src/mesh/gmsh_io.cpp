@@ -19,6 +19,8 @@
 namespace granfv {
 namespace {
 
+bool gmsh_terminal = false;  // gmsh's own messages to the terminal (the mesh worker's captured stderr)
+
 // One gmsh API session: initialize (with -setnumber arguments) ... finalize.
 class GmshSession {
  public:
@@ -29,8 +31,8 @@ class GmshSession {
     char name[] = "granfv";
     char* argv[] = {name};
     gmsh::initialize(1, argv, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    gmsh::option::setNumber("General.Verbosity", 1);
+    gmsh::option::setNumber("General.Terminal", gmsh_terminal ? 1 : 0);
+    gmsh::option::setNumber("General.Verbosity", 1);  // errors only
     // gmsh 4.8 keeps the ONELAB parameters that DefineConstant creates from one session to the
     // next within a process, and they win over the .geo's defaults: start from none. The
     // parameters go in as ONELAB numbers, which DefineConstant[x = {.., Name "x"}] takes: not as
@@ -40,7 +42,10 @@ class GmshSession {
     for (const auto& [key, value] : parameters) gmsh::onelab::setNumber(key, {value});
   }
   ~GmshSession() {
-    gmsh::finalize();
+    try {  // gmsh may throw its last error again here, during the unwinding of the first
+      gmsh::finalize();
+    } catch (...) {
+    }
 #ifdef _OPENMP
     omp_set_num_threads(threads_);
 #endif
@@ -136,6 +141,8 @@ RawMesh read_msh(const std::string& path) {
   return extract(path);
 }
 
+void show_gmsh_errors(bool on) { gmsh_terminal = on; }
+
 RawMesh mesh_geo_in_process(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_tmp,
                             double msh_version) {
   GmshSession session(parameters);
@@ -201,7 +208,11 @@ RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, c
 RawMesh load_mesh(const std::string& path, const GeoParameters& parameters) {
   const auto ext = std::filesystem::path(path).extension().string();
   if (ext == ".geo") return mesh_geo(path, parameters);
-  if (ext == ".msh") return read_msh(path);
+  if (ext == ".msh") {  // gmsh's reader in the worker too: a crafted file cannot crash or hang granfv
+    if (mesh_worker().empty()) return read_msh(path);
+    require_file(path, std::uintmax_t{4} << 30);
+    return mesh_geo_in_child(path, {}, "", 4.1);
+  }
   throw InputError(path, "", "unknown mesh file extension '" + ext + "' (expected .msh or .geo)");
 }
 

@@ -25,6 +25,9 @@ RawMesh read_msh(const std::string& path);
 RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_out = "",
                  double msh_version = 4.1);
 
+// gmsh's error lines to stderr (the mesh worker turns it on: its parent reports them).
+void show_gmsh_errors(bool on);
+
 // The meshing itself, in this process, with no checks of the .geo: for the mesh worker.
 RawMesh mesh_geo_in_process(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_tmp,
                             double msh_version);

@@ -188,8 +188,13 @@ RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameter
   std::ostringstream s;
   if (WIFSIGNALED(status)) s << "gmsh died with signal " << WTERMSIG(status) << " (" << ::strsignal(WTERMSIG(status)) << ") while meshing it";
   else s << "the mesh worker failed with exit code " << WEXITSTATUS(status);
-  while (!message.empty() && message.back() == '\n') message.pop_back();
-  if (!message.empty()) s << ": " << message;
+  // gmsh's own error lines say why (an error inside gmsh's threads aborts it)
+  std::istringstream lines(message);
+  std::string line, errors;
+  while (std::getline(lines, line))
+    if (line.rfind("Error", 0) == 0) errors += (errors.empty() ? "" : "; ") + line.substr(line.find(':') == std::string::npos ? 0 : line.find(':') + 2);
+  if (!errors.empty()) s << ": gmsh says: " << errors;
+  else if (!message.empty()) s << ": " << message.substr(0, 500);
   throw InputError(geo, "", s.str());
 }
 

@@ -1,4 +1,4 @@
-// Meshing a .geo in a child process, with a wall-time limit, a memory limit and a limit on the
+// Meshing a .geo (and reading a .msh) in a child process, with a wall-time limit, a memory limit and a limit on the
 // number of triangles: an endless loop in a .geo, a mesh size far too small for the domain or a
 // crash inside gmsh then ends with a clear error instead of a hang or an abort (docs/robustness.md).
 // The child is granfv itself (`granfv mesh-worker`, hidden); it sends the triangulation back as
@@ -24,8 +24,9 @@ const std::string& mesh_worker();
 void set_mesh_limits(const MeshLimits& limits);
 const MeshLimits& mesh_limits();
 
-// In the parent: runs the worker on geo with the parameters; writes the .msh to msh_tmp when it is
-// not empty. Throws InputError (the child's own message, a timeout, a crash) or Interrupted.
+// In the parent: runs the worker on geo with the parameters (or on a .msh, which it reads); writes
+// the .msh to msh_tmp when it is not empty. Throws InputError (the child's own message, a
+// timeout, a crash) or Interrupted.
 RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameters, const std::string& msh_tmp,
                           double msh_version);
 
