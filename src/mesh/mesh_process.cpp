@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -135,10 +136,13 @@ RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameter
   // memory: three quarters of the machine (gmsh then fails with bad_alloc, reported by the child)
   const double memory = 0.75 * static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
 
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw InputError(geo, "", std::string("cannot start the mesh worker: ") + std::strerror(errno));
   if (pid == 0) {  // the child: only async-signal-safe calls until exec
     ::setpgid(0, 0);  // its own group: a program it starts (--trust-geo) goes with it
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it dies with granfv, even a granfv killed with SIGKILL
+    if (::getppid() != parent) ::_exit(127);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     if (fd >= 0) ::dup2(fd, STDERR_FILENO), ::dup2(fd, STDOUT_FILENO);
 #if !defined(__SANITIZE_ADDRESS__)

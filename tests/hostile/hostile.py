@@ -461,8 +461,8 @@ def report(ok, name, why, log=""):
             print(f"  | {line}")
 
 
-def workers_left():
-    return subprocess.run(["pgrep", "-f", f"{GRANFV} mesh-worker"], capture_output=True).returncode == 0
+def workers_left():  # this corpus's own workers (other tests may be meshing at the same time)
+    return subprocess.run(["pgrep", "-f", f"mesh-worker {loop_geo}"], capture_output=True).returncode == 0
 
 
 for c in cases:
@@ -506,6 +506,12 @@ for name, args, out, sig in signal_cases:
     if workers_left():
         why.append("a mesh worker is still running")
     report(not why, name, "; ".join(why), log)
+
+if not ONLY or ONLY in "SIGKILL while meshing":  # the worker dies with its parent
+    code, log = run_signalled(["mesh", loop_geo, "-o", os.path.join(d, "o3", "m.msh")], 1.0, signal.SIGKILL)
+    time.sleep(0.5)
+    report(code == -signal.SIGKILL and not workers_left(), "SIGKILL while meshing: no worker left",
+           f"exit {code}, worker left: {workers_left()}", log)
 
 lock_file.close()
 shutil.rmtree(WORK, ignore_errors=True)
