@@ -42,7 +42,12 @@ add_library(granfv_core
   src/mesh/geo_guard.cpp
   src/mesh/mesh_process.cpp
   src/scheme/options.cpp
+  src/solver/active_set.cpp
+  src/solver/boundaries.cpp
   src/solver/solver.cpp
+  src/solver/reconstruct.cpp
+  src/solver/fluxes.cpp
+  src/solver/update.cpp
   src/io/scene.cpp
   src/io/vtu.cpp
   src/io/checkpoint.cpp

@@ -153,12 +153,10 @@ const toml::table* sub(const std::string& file, const toml::table& root, const s
   return n->as_table();
 }
 
-BoundaryKind kind_of(const std::string& s) {
-  return s == "wall"          ? BoundaryKind::wall
-         : s == "outflow"     ? BoundaryKind::outflow
-         : s == "discharge"   ? BoundaryKind::discharge
-         : s == "fixed_depth" ? BoundaryKind::fixed_depth
-                              : BoundaryKind::inflow;
+// a boundary kind by its scene name (solver/boundaries.hpp); unknown names are input errors
+BoundaryKind kind_of(const std::string& s, const std::string& file, const std::string& where) {
+  if (const BoundaryKindInfo* k = find_boundary_kind(s)) return k->kind;
+  throw InputError(file, where, "expected a boundary kind, one of: " + boundary_kind_names() + "; found \"" + s + "\"");
 }
 
 }  // namespace
@@ -166,7 +164,7 @@ BoundaryKind kind_of(const std::string& s) {
 BoundarySpec Scene::boundary_for(const std::string& mesh_name, const std::string& mesh_source) const {
   auto it = boundaries.find(mesh_name);
   if (it != boundaries.end()) return it->second;
-  if (mesh_name == "wall" || mesh_name == "outflow") return BoundarySpec{kind_of(mesh_name), 0, {}};
+  if (mesh_name == "wall" || mesh_name == "outflow") return BoundarySpec{kind_of(mesh_name, file, "[boundaries]"), 0, {}};
   if (mesh_name == "inflow")
     throw InputError(file, "[boundaries] inflow", "the mesh " + mesh_source +
                                                       " has an \"inflow\" boundary: give its state as "
@@ -341,10 +339,16 @@ Scene read_scene_text(const std::string& text, const std::string& path) {
         if (k != "wall" && k != "outflow")
           throw InputError(path, "[boundaries] " + name,
                            "expected \"wall\", \"outflow\" or a table (kind = \"inflow\", \"discharge\" or \"fixed_depth\"), found \"" + k + "\"" + line_of(node));
-        spec.kind = kind_of(k);
+        spec.kind = kind_of(k, path, "[boundaries] " + name);
       } else if (node.is_table()) {
-        Section s(path, "boundaries." + name, node.as_table(), {"kind", "depth", "velocity", "solid_fraction", "discharge"});
-        spec.kind = kind_of(s.string("kind", {"wall", "outflow", "inflow", "discharge", "fixed_depth"}));
+        const toml::node* kind_node = node.as_table()->get("kind");
+        const BoundaryKindInfo* info = kind_node && kind_node->is_string() ? find_boundary_kind(kind_node->as_string()->get()) : nullptr;
+        std::set<std::string> allowed = {"kind"};
+        if (info) allowed.insert(info->keys.begin(), info->keys.end());
+        Section s(path, "boundaries." + name, node.as_table(), allowed);
+        std::set<std::string> kinds;
+        for (const auto& k : boundary_kinds()) kinds.insert(k.name);
+        spec.kind = kind_of(s.string("kind", kinds), path, "[boundaries." + name + "] kind");
         if (spec.kind == BoundaryKind::inflow) {
           spec.depth = s.number("depth", 0.0, INFINITY, " m");
           const auto v = s.numbers("velocity", 2);

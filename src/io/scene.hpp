@@ -12,7 +12,7 @@
 #include "models/dry.hpp"
 #include "models/mixture.hpp"
 #include "scheme/options.hpp"
-#include "solver/solver.hpp"
+#include "solver/boundaries.hpp"
 
 namespace granfv {
 

@@ -12,22 +12,11 @@
 #include "mesh/mesh.hpp"
 #include "scheme/limiter.hpp"
 #include "scheme/options.hpp"
+#include "solver/active_set.hpp"
+#include "solver/boundaries.hpp"
+#include "solver/ssp.hpp"
 
 namespace granfv {
-
-// wall: reflecting; outflow: transmissive; inflow: a prescribed state; discharge: a prescribed
-// inward normal discharge per unit width with the depth taken from inside (a subcritical inlet);
-// fixed_depth: a prescribed depth with the inside's discharge (a subcritical outlet).
-enum class BoundaryKind { wall, outflow, inflow, discharge, fixed_depth };
-
-struct BoundaryCondition {
-  BoundaryKind kind = BoundaryKind::wall;
-  // inflow: the primitive state (h, u, v, model extras); discharge: the extras (a transported
-  // fraction) of what comes in, with h = 1 and u = v = 0
-  std::array<double, 8> inflow{};
-  double discharge = 0.0;  // discharge: q [m²/s], inwards
-  double depth = 0.0;      // fixed_depth: h [m]
-};
 
 struct PhaseTimes {
   static constexpr int n = 4;
@@ -83,12 +72,12 @@ class Solver {
   // source s_s over the area and time): m_s changes by this and by boundary fluxes only
   double fraction_source = 0.0, last_source = 0.0;
   long active_cell_steps = 0;  // cells computed, summed over steps (the step's active set)
-  int active_cells() const { return static_cast<int>(active_cells_.size()); }
+  int active_cells() const { return static_cast<int>(active_.cells().size()); }
   // The cells of the last step's active set.
-  const std::vector<int>& active_cell_list() const { return active_cells_; }
+  const std::vector<int>& active_cell_list() const { return active_.cells(); }
   // Every cell with material lies in these blocks of block_cells consecutive cells (ascending).
-  static constexpr int block_cells = 64;
-  const std::vector<int>& material_blocks() const { return candidates_; }
+  static constexpr int block_cells = ActiveSet::block_cells;
+  const std::vector<int>& material_blocks() const { return active_.candidates(); }
   long cell_steps = 0;
   PhaseTimes times;
 
@@ -97,9 +86,18 @@ class Solver {
   T velocity_factor(T h, T M) const;  // desingularised 1/M
   void stale_primitive(int c, double* P) const;      // primitive() from U_
   int stages() const;  // of the time integrator
+  // the step's parts: a stage's primitives (and at the first, the step's start and the active
+  // set); its reconstruction and fluxes (returns the step the edges allow); the first stage's
+  // choice of the Euler step (the stage again without freezing if a frozen film might need a
+  // shorter one)
+  void start_stage(int stage, bool from_outside);
+  double stage_fluxes();
+  double first_step(double dt_cfl, double dt_max, const SspTableau& rk, bool& to_dt_max);
   // from_outside: the state was set from outside since the last build (every cell may hold
   // material); freeze: leave out films at rest far from moving or thick material (docs/scheme.md)
   void build_active_set(const double* U, bool from_outside, bool freeze);
+  // the cells beside a boundary that brings material in (an inflow with depth, a fixed depth > 0)
+  static std::vector<int> source_cells(const Mesh& mesh, const std::vector<BoundaryCondition>& conditions);
   // one lane per cell of the batches the model's implicit step takes (common/batch.hpp)
   using CellLanes = LanesOf<Model::implicit_step_lanes>;
   // The primitives of conserved states U (T: double or CellLanes), with desingularised velocities,
@@ -139,6 +137,9 @@ class Solver {
   Model model_;
   SchemeOptions options_;
   std::vector<BoundaryCondition> conditions_;
+  std::vector<char> prescribes_fraction_;       // per condition: what comes in carries its own fraction
+  double stage_time_ = 0.0;                     // the time of the stage under way (boundary data)
+  ActiveSet active_;
   int ngp_;
   std::array<double, 2> gauss_t_{}, gauss_w_{};
   double eps4_;
@@ -190,28 +191,8 @@ class Solver {
   AlignedVector<double> flux_;                // per edge: NC components (per unit length)
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
   std::vector<int> boundary_edges_;
-  // the active set (SPEC §4), built once per step: the cells within one neighbour per stage of a
-  // seed (material less frozen films, docs/scheme.md), and the edges beside the cells one ring
-  // further in, in the candidate blocks' order; the marks say who is in
-  std::vector<int> active_cells_, active_edges_;
-  std::vector<unsigned char> cell_mark_, edge_mark_, ring_, ring2_;  // ring_, ring2_: inner rings
-  std::vector<std::array<int, 3>> ring_neighbours_;  // cell_neighbors with n for none
-  long last_active_ = 0;
-  // The build costs what the flow covers, not the mesh: cells go in blocks of block_cells
-  // consecutive ones; only the blocks that the cells within the step's rings of a block with
-  // material lie in (the candidates) are looked at, and every mark outside them is zero.
-  int n_blocks_ = 0;
-  std::vector<int> block_reach_start_, block_reach_;  // per block: the blocks of the cells within one neighbour per stage of its cells
-  std::vector<int> block_edges_start_, block_edges_;  // per block: the edges whose left cell is in it
-  std::vector<int> source_cells_;       // cells beside a boundary that brings material in (inflow, fixed depth > 0)
-  std::vector<int> candidates_;         // the candidate blocks of the last build, ascending
-  std::vector<int> next_candidates_, scan_;  // the build's work lists (kept: no allocation per step)
-  std::vector<unsigned char> block_material_, block_candidate_;
-  // the time step the edges of the frozen films left out allow at least (their largest wave
-  // speed is bounded by their depths); a step longer than this is taken again without freezing
-  double frozen_dt_bound_ = INFINITY;
+  long last_active_ = 0;  // the cells of the last step's active set
   std::vector<double> film_dt_bound_;   // per cell: the shortest step the edges of a film at rest there allow
-  std::vector<int> block_count_;        // the build's per-candidate counts of cells and edges, summed
   double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
 };
 

@@ -1,0 +1,134 @@
+// The fluxes (docs/scheme.md step 4): the central-upwind flux at every edge point of the active
+// edges, the step the edges allow, and the draining factors.
+#include "solver/solver.hpp"
+
+// ghost() writes G for every boundary kind (solver/boundaries.hpp); GCC cannot see that a kind
+// is always one of the list
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "common/batch.hpp"
+#include "common/error.hpp"
+#include "models/dry.hpp"
+#include "models/mixture.hpp"
+#include "scheme/central_upwind.hpp"
+#include "scheme/limiter.hpp"
+#include "scheme/wet_dry.hpp"
+#include "solver/solver_inline.hpp"
+
+namespace granfv {
+
+using namespace solver_detail;
+
+template <class Model>
+double Solver<Model>::compute_fluxes() {
+  return ngp_ == 1 ? compute_fluxes_at<1>() : compute_fluxes_at<2>();
+}
+
+template <class Model>
+template <int NGP>
+double Solver<Model>::compute_fluxes_at() {
+  // The edges go in batches of batch_width, in the active list's order: their edge points are
+  // gathered lane by lane (ghost states at boundaries), the central-upwind flux (two square
+  // roots and a division) is computed for the whole batch, and the fluxes are stored edge by
+  // edge. Lanes past the list's end hold dry states and are dropped.
+  constexpr int W = batch_width;
+  double dt = INFINITY;
+  const int na = static_cast<int>(active_.edges().size());
+  const int n_batches = (na + W - 1) / W;
+  const bool rest_preserving = options_.rest_preserving;
+#pragma omp parallel for schedule(static) reduction(min : dt)
+  for (int j = 0; j < n_batches; ++j) {
+    const int first = j * W, count = std::min(W, na - first);
+    Batch nx = {}, ny = {}, radius = {};
+    for (int l = 0; l < count; ++l) {
+      const int e = active_.edges()[first + l];
+      nx[l] = mesh_.edge_nx[e], ny[l] = mesh_.edge_ny[e], radius[l] = edge_cfl_radius_[e];
+    }
+    Batch H[NC] = {}, speed = {};
+    for (int g = 0; g < NGP; ++g) {
+      Batch PL[NP] = {}, PR[NP] = {}, cos_zeta = {};
+      for (int l = 0; l < count; ++l) {
+        const int e = active_.edges()[first + l];
+        const double* left = &pts_[((static_cast<std::size_t>(e) * 2) * NGP + g) * NQ];
+        const double* right = &pts_[((static_cast<std::size_t>(e) * 2 + 1) * NGP + g) * NQ];
+        double G[NP];
+        if (mesh_.edge_cells[e][1] < 0) {
+          ghost(left, e, G);
+          right = G;
+        }
+        for (int v = 0; v < NP; ++v) PL[v][l] = left[v], PR[v][l] = right[v];
+        cos_zeta[l] = gp_cos_[e * NGP + g];
+      }
+      Batch Hg[NC];
+      speed = lanes::max(speed, central_upwind_flux(model_, PL, PR, nx, ny, cos_zeta, rest_preserving, Hg));
+      if constexpr (NGP == 1) {
+        for (int v = 0; v < NC; ++v) H[v] = Hg[v];
+      } else {
+        for (int v = 0; v < NC; ++v) H[v] += gauss_w_[g] * Hg[v];
+      }
+    }
+    if constexpr (has_fraction) {
+      // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor cell's
+      // value (Larrouturou 1991): Y stays within its neighbours' range, so 0 <= Y <= 1 exactly
+      // The donor's Y from its side's record; through a wall, outflow or fixed-depth boundary the
+      // ghost carries the inside cell's fraction, through an inflow or a discharge the prescribed one.
+      Batch from_left = {}, from_right = {}, left_always = {};
+      for (int l = 0; l < count; ++l) {
+        const int e = active_.edges()[first + l];
+        const double* left = &pts_[static_cast<std::size_t>(e) * 2 * NGP * NQ];
+        from_left[l] = left[NP];
+        if (mesh_.edge_cells[e][1] >= 0) {
+          from_right[l] = left[NGP * NQ + NP];
+        } else if (const auto& bc = conditions_[mesh_.edge_boundary[e]]; prescribes_fraction_[mesh_.edge_boundary[e]]) {
+          double Ug[NC];
+          model_.conserved(bc.inflow.data(), Ug);
+          from_right[l] = Ug[0] > 0.0 ? Ug[Model::fraction_component] / Ug[0] : 0.0;
+        } else {
+          left_always[l] = 1.0;
+        }
+      }
+      const Batch Y = (H[0] >= 0.0) | (left_always > 0.0) ? from_left : from_right;
+      H[Model::fraction_component] = H[0] * Y;
+    }
+    const Batch edge_dt = speed > 0.0 ? radius / speed : INFINITY;
+    for (int l = 0; l < count; ++l) {
+      const int e = active_.edges()[first + l];
+      for (int v = 0; v < NC; ++v) flux_[static_cast<std::size_t>(e) * NC + v] = H[v][l];
+      dt = std::min(dt, edge_dt[l]);
+    }
+  }
+  return dt;
+}
+
+template <class Model>
+void Solver<Model>::compute_drain_factors(const double* U, double dt) {
+  // Draining time step (Bollermann, Chen, Kurganov & Noelle 2013): a cell never sends out more of
+  // the first conserved quantity (h or m) than it holds; its outgoing fluxes are scaled by
+  // min(1, content / (dt * outflow)).
+  const int na = static_cast<int>(active_.cells().size());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < na; ++k) {
+    const int c = active_.cells()[k];
+    const CellFaces& faces = faces_[c];
+    // the outgoing parts, selected lane by lane: the signs vary from edge to edge, so a branch
+    // per edge is mispredicted half the time
+    Lanes part = {0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < 3; ++i) part[i] = faces.signed_len[i] * flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+    part = part > 0.0 ? part : 0.0;
+    const double out = part[0] + part[1] + part[2];
+    const double content = U[c] * faces.area;
+    drain_[c] = (out * dt > content) ? content / (out * dt) : 1.0;
+  }
+}
+
+
+template double Solver<DryModel>::compute_fluxes();
+template double Solver<MixtureModel>::compute_fluxes();
+template void Solver<DryModel>::compute_drain_factors(const double*, double);
+template void Solver<MixtureModel>::compute_drain_factors(const double*, double);
+
+}  // namespace granfv

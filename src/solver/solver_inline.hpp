@@ -1,0 +1,80 @@
+// The solver's parts (solver.cpp: set-up, primitives, active set, step control; reconstruct.cpp;
+// fluxes.cpp; update.cpp) share these: the phase clock, loads, and the member definitions that
+// more than one part inlines (the same definition everywhere gives every caller the same bits).
+// Private to src/solver/.
+#pragma once
+#include <chrono>
+
+#include "solver/solver.hpp"
+
+namespace granfv {
+namespace solver_detail {
+
+class PhaseClock {
+ public:
+  explicit PhaseClock(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseClock() { sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  double& sink_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+template <int NC>
+inline void load(const double* U, int c, int n, double* local) {
+  for (int v = 0; v < NC; ++v) local[v] = U[static_cast<std::size_t>(v) * n + c];
+}
+
+// Gathers from neighbours are the loads the cell loops wait for: they are requested this many
+// cells ahead (4, 8 and 16 measured alike).
+constexpr int prefetch_distance = 8;
+
+}  // namespace solver_detail
+
+template <class Model>
+template <class T>
+T Solver<Model>::velocity_factor(T h, T M) const {
+  // u = q * factor: 1/M where h^4 >= eps^4, else sqrt(2) h (h/M) / sqrt(h^4 + eps^4)
+  const T h4 = h * h * h * h;
+  return h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / lanes::sqrt(h4 + eps4_);
+}
+
+template <class Model>
+template <class T>
+inline void Solver<Model>::lane_primitives(const T* U, T* P, T& Y) const {
+  // Desingularised velocity (Kurganov & Petrova 2007, eq. 2.17): u = sqrt(2) h q / sqrt(h^4 +
+  // max(h^4, eps^4)), written for q = M u with the inertial mass M (h dry, rho h mixture).
+  const T h = model_.depth(U), M = model_.inertial_mass(U);
+  const T qx = U[Model::momentum_x], qy = U[Model::momentum_y];
+  const auto moving = (h > 0.0) & (M > 0.0) & ((qx != 0.0) | (qy != 0.0));
+  const T f = moving ? velocity_factor(h, M) : 0.0;  // (a double at rest: no division)
+  model_.primitive(U, moving ? qx * f : 0.0, moving ? qy * f : 0.0, P);
+  const auto wet = P[0] > 0.0;
+  for (int k = 0; k < NP; ++k) P[k] = wet ? P[k] : 0.0;
+  if constexpr (has_fraction) Y = U[0] > 0.0 ? U[Model::fraction_component] / U[0] : 0.0;
+}
+
+template <class Model>
+inline void Solver<Model>::store_primitives(int c, const double* P, double Y, double* out) const {
+  for (int k = 0; k < NP; ++k) out[k] = P[k];
+  const double depth = P[0];
+  const CellBed& bed = bed_[c];
+  if (depth < bed.partial_below) {
+    const auto& b = sorted_bed_[c];
+    out[NP] = depth > 0.0 ? flat_level(depth, b[0], b[1], b[2]) : bed.bed;
+  } else {
+    out[NP] = bed.bed + depth;
+  }
+  if constexpr (has_fraction) out[NP + 1] = Y;
+}
+
+template <class Model>
+inline void Solver<Model>::ghost(const double* P, int e, double* G) const {
+  // the ghost state at a boundary edge point, by the boundary's kind (solver/boundaries.hpp)
+  const auto& bc = conditions_[mesh_.edge_boundary[e]];
+  const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
+  const GhostContext at{stage_time_, options_.dry_depth};
+  with_boundary_kind(bc.kind, [&](auto kind) { decltype(kind)::template ghost<NP>(bc, P, nx, ny, at, G); });
+}
+
+}  // namespace granfv

@@ -1,0 +1,218 @@
+// The update (docs/scheme.md step 5-6): a stage's explicit part, the model's implicit friction and
+// closure step, the SSP combination, the thin-layer speed limit, and the next stage's primitives.
+#include "solver/solver.hpp"
+
+// ghost() writes G for every boundary kind (solver/boundaries.hpp); GCC cannot see that a kind
+// is always one of the list
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "common/batch.hpp"
+#include "common/error.hpp"
+#include "models/dry.hpp"
+#include "models/mixture.hpp"
+#include "scheme/central_upwind.hpp"
+#include "scheme/limiter.hpp"
+#include "scheme/wet_dry.hpp"
+#include "solver/solver_inline.hpp"
+
+namespace granfv {
+
+using namespace solver_detail;
+
+template <class Model>
+void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
+  // A thin cell may not outrun its neighbourhood: |u| <= max over the cell and its neighbours
+  // (ghost states across boundary edges: an inflow's prescribed state), at the stage's start, of
+  // |u| + 2 c, the largest speed a Riemann problem between those states reaches (the front of a
+  // rarefaction into a dry bed, Ritter). Momentum, not mass, is clipped.
+  auto bound = [&](const double* P, int k) {
+    return P[0] > 0.0 ? std::sqrt(P[1] * P[1] + P[2] * P[2]) + 2.0 * model_.celerity(P, slope_[k].cos_zeta) : 0.0;
+  };
+  const double* self = &cell_[static_cast<std::size_t>(c) * NS];
+  const CellFaces& faces = faces_[c];
+  double limit = bound(self, c);
+  for (int k = 0; k < 3; ++k) {
+    const int nb = faces.nb[k];
+    if (nb >= 0) {
+      limit = std::max(limit, bound(&cell_[static_cast<std::size_t>(nb) * NS], nb));
+    } else {
+      double G[NP];
+      ghost(self, faces.edge[k], G);
+      limit = std::max(limit, bound(G, c));
+    }
+  }
+  const double M = model_.inertial_mass(Uc);
+  const double qx = Uc[Model::momentum_x], qy = Uc[Model::momentum_y];
+  const double q = std::sqrt(qx * qx + qy * qy);
+  if (q > limit * M) {
+    const double scale = limit * M / q;
+    Uc[Model::momentum_x] = qx * scale;
+    Uc[Model::momentum_y] = qy * scale;
+  }
+}
+
+template <class Model>
+inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc,
+                                          double& u, double& h) const {
+  const int n = mesh_.n_cells;
+  const int c = active_.cells()[k];
+  const int na = static_cast<int>(active_.cells().size());
+  const bool draining = options_.draining;
+  if (draining && k + prefetch_distance < na) {  // the neighbours' draining factors, early
+    const CellFaces& later = faces_[active_.cells()[k + prefetch_distance]];
+    for (int m = 0; m < 3; ++m)
+      if (later.nb[m] >= 0) __builtin_prefetch(&drain_[later.nb[m]]);
+  }
+  const CellFaces& faces = faces_[c];
+  double acc[NC] = {};
+  for (int i = 0; i < 3; ++i) {
+    const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+    double f = faces.signed_len[i];
+    if (draining) {  // the donor: the left cell when the flux is positive (selected, not branched on)
+      const int outside = faces.nb[i] >= 0 ? faces.nb[i] : n;
+      const int donor = (H[0] > 0.0) == (f > 0.0) ? c : outside;
+      f *= drain_[donor];
+    }
+    for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
+  }
+  double Ue[NC], S[NC];
+  load<NC>(Ustage, c, n, Ue);
+  model_.explicit_source(Ue, slope_[c], S);
+  for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
+  Ue[Model::momentum_x] += dt * bed_source_[2 * c];
+  Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
+  // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
+  if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
+  // the stage's output, a convex combination with the step's start (SSP)
+  if (a0 == 0.0) {  // the first stage: the state is the Euler step's (= 0 U0 + 1 Ue, but for the sign of a zero)
+    for (int v = 0; v < NC; ++v) Uc[v] = Ue[v];
+  } else {
+    for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+  }
+  // what the implicit part needs
+  h = model_.depth(Uc);
+  const double M = model_.inertial_mass(Uc);
+  u = 0.0;
+  if (h > 0.0 && M > 0.0) {
+    if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
+      Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
+    } else {
+      const double factor = velocity_factor(h, M);
+      u = Uc[Model::momentum_x] * factor;
+      if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
+        Uc[Model::momentum_y] *= factor * M;
+        Uc[Model::momentum_x] = M * u;
+      }
+    }
+  }
+}
+
+template <class Model>
+inline bool Solver<Model>::store_state(int c, const double* Uc, double* Uout) const {
+  const int n = mesh_.n_cells;
+  bool good = Uc[0] >= 0.0;
+  for (int v = 0; v < NC; ++v) {
+    Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
+    good = good && std::isfinite(Uc[v]);
+  }
+  return good;
+}
+
+template <class Model>
+double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
+  const int n = mesh_.n_cells;
+  constexpr int frac = Model::fraction_component >= 0 ? Model::fraction_component : 0;
+  bool bad = false;
+  double source = 0.0;
+  const int na = static_cast<int>(active_.cells().size());
+  // The implicit part (friction, drag: models) acts on the stage's output, over the weight
+  // tau = (1 - a0) dt this stage carries: then a state whose driving stress stays below the
+  // Coulomb bound comes exactly to rest, which a projection of E(U) alone, averaged with U0,
+  // never reaches.
+  const double tau = (1.0 - a0) * dt;
+  constexpr int W = Model::implicit_step_lanes;
+  if constexpr (W == 1) {
+#pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
+    for (int k = 0; k < na; ++k) {
+      const int c = active_.cells()[k];
+      double Uc[NC], u, h;
+      explicit_stage(k, Ustage, U0, a0, dt, Uc, u, h);
+      const double before = Uc[frac];
+      model_.implicit_step(Uc, u, slope_[c].cos_zeta, slope_[c].kappa, tau);
+      if constexpr (has_fraction) source += (Uc[frac] - before) * faces_[c].area;
+      if (speed_limited(h)) limit_thin_speed(c, Uc);
+      if (!store_state(c, Uc, Uout)) bad = true;
+      cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);  // the next stage's
+    }
+  } else {
+    // The cells go in batches of W, in the active list's order: the explicit stage cell by
+    // cell, the implicit step for the whole batch in vector lanes, then the rest cell by cell.
+    // Lanes past the list's end hold no material and are dropped.
+    const int n_batches = (na + W - 1) / W;
+#pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
+    for (int j = 0; j < n_batches; ++j) {
+      const int first = j * W, count = std::min(W, na - first);
+      CellLanes Ub[NC] = {}, ub = {}, cos_zeta = {}, kappa = {};
+      double depth_before[W];
+      for (int l = 0; l < count; ++l) {
+        const int c = active_.cells()[first + l];
+        double Uc[NC], u;
+        explicit_stage(first + l, Ustage, U0, a0, dt, Uc, u, depth_before[l]);
+        for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, Uc[v]);
+        lanes::set(ub, l, u);
+        lanes::set(cos_zeta, l, slope_[c].cos_zeta);
+        lanes::set(kappa, l, slope_[c].kappa);
+      }
+      const CellLanes before = Ub[frac];
+      model_.implicit_step(Ub, ub, cos_zeta, kappa, tau);
+      for (int l = 0; l < count; ++l) {
+        const int c = active_.cells()[first + l];
+        if constexpr (has_fraction) source += (lanes::get(Ub[frac], l) - lanes::get(before, l)) * faces_[c].area;
+        if (speed_limited(depth_before[l])) {
+          double Uc[NC];
+          for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
+          limit_thin_speed(c, Uc);
+          for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, Uc[v]);
+        }
+      }
+      CellLanes Pb[NP], Yb{};  // the next stage's primitives
+      lane_primitives(Ub, Pb, Yb);
+      for (int l = 0; l < count; ++l) {
+        const int c = active_.cells()[first + l];
+        double Uc[NC];
+        for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
+        if (!store_state(c, Uc, Uout)) bad = true;
+        double P[NP];
+        for (int k = 0; k < NP; ++k) P[k] = lanes::get(Pb[k], l);
+        store_primitives(c, P, lanes::get(Yb, l), &next_[static_cast<std::size_t>(c) * NS]);
+      }
+    }
+  }
+  cell_.swap(next_);
+  if (bad) {
+    for (int c = 0; c < n; ++c) {
+      bool cell_bad = Uout[c] < 0.0;
+      for (int v = 0; v < NC; ++v) cell_bad = cell_bad || !std::isfinite(Uout[static_cast<std::size_t>(v) * n + c]);
+      if (cell_bad) {
+        std::ostringstream s;
+        s << "state (";
+        for (int v = 0; v < NC; ++v) s << (v ? ", " : "") << Uout[static_cast<std::size_t>(v) * n + c];
+        s << ") is " << (Uout[c] < 0.0 ? "negative in depth" : "not finite");
+        fail(c, s.str());
+      }
+    }
+  }
+  return source;
+}
+
+
+template void Solver<DryModel>::limit_thin_speed(int, double*) const;
+template void Solver<MixtureModel>::limit_thin_speed(int, double*) const;
+template double Solver<DryModel>::update(const double*, const double*, double, double, double*);
+template double Solver<MixtureModel>::update(const double*, const double*, double, double, double*);
+
+}  // namespace granfv
