@@ -52,6 +52,7 @@ add_library(granfv_core
   src/io/vtu.cpp
   src/io/checkpoint.cpp
   src/app/simulation.cpp
+  src/app/initial_state.cpp
   src/verification/exact.cpp
   src/verification/cases.cpp)
 target_include_directories(granfv_core PUBLIC src)

@@ -25,6 +25,10 @@ set_tests_properties(hostile PROPERTIES LABELS unit)
 add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/full_disk.sh $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
 set_tests_properties(full_disk PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# Every shipped scene, shortened, against stored norms (tests/regression/regression.py states the policy)
+add_test(NAME regression COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression.py $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
+set_tests_properties(regression PROPERTIES LABELS regression)
+
 # Fuzz targets (clang's libFuzzer): cmake -DCMAKE_CXX_COMPILER=clang++ -DGRANFV_FUZZ=ON; run by tools/fuzz
 if(GRANFV_FUZZ)
   # only the readers under test (a short sanitizer build): scene, mesh validation, checkpoint

@@ -23,7 +23,7 @@
 #include "mesh/gmsh_io.hpp"
 #include "models/dry.hpp"
 #include "models/mixture.hpp"
-#include "scheme/wet_dry.hpp"
+#include "app/run_parts.hpp"
 
 namespace granfv {
 
@@ -31,194 +31,9 @@ Mesh load_scene_mesh(const Scene& scene) {
   return build_mesh(load_mesh(scene.mesh_file, scene.geo_parameters));
 }
 
-template <class Model>
-void set_initial_state(Solver<Model>& solver, const InitialCondition& ic) {
-  const Mesh& m = solver.mesh();
-  for (int c = 0; c < m.n_cells; ++c) {
-    double h = 0.0;
-    if (ic.kind == "spherical_cap") {
-      h = cell_average(m, c, [&](double x, double y) {
-        const double r2 = ic.radius * ic.radius - (x - ic.center[0]) * (x - ic.center[0]) - (y - ic.center[1]) * (y - ic.center[1]);
-        return r2 > 0 ? std::max(0.0, std::sqrt(r2) - ic.offset) : 0.0;
-      });
-    } else if (ic.kind == "dam_break") {
-      h = cell_average(m, c, [&](double x, double) { return x < ic.x0 ? ic.depth_left : ic.depth_right; });
-    } else if (ic.kind == "lake") {  // exact cell volumes of a flat surface over the linear bed
-      const auto& t = m.cell_nodes[c];
-      h = flooded_depth(ic.level, m.node_b[t[0]], m.node_b[t[1]], m.node_b[t[2]]);
-    } else if (ic.kind == "uniform") {
-      h = ic.depth;
-    } else if (ic.kind == "profile") {  // h(x) piecewise linear through the points, 0 outside
-      h = cell_average(m, c, [&](double x, double) {
-        const auto& p = ic.profile;
-        if (p.empty() || x < p.front()[0] || x > p.back()[0]) return 0.0;
-        for (std::size_t i = 1; i < p.size(); ++i)
-          if (x <= p[i][0]) {
-            const double t = p[i][0] > p[i - 1][0] ? (x - p[i - 1][0]) / (p[i][0] - p[i - 1][0]) : 1.0;
-            return std::max(0.0, p[i - 1][1] + t * (p[i][1] - p[i - 1][1]));
-          }
-        return 0.0;
-      });
-    }
-    double P[Model::n_prim] = {};
-    P[0] = h;
-    if (h > 0) P[1] = ic.velocity[0], P[2] = ic.velocity[1];
-    if constexpr (Model::n_prim > 3) P[3] = ic.solid_fraction;
-    solver.set_primitive(c, P);
-  }
-}
-
 namespace {
 
-template <class Model>
-double total_mass(const Solver<Model>& s) {
-  const double* h = s.cons(0);
-  double m = 0;
-  for (int c = 0; c < s.n_cells(); ++c) m += h[c] * s.mesh().area[c];
-  return m;
-}
-
-int locate(const Mesh& m, double x, double y) {
-  for (int c = 0; c < m.n_cells; ++c) {
-    const auto& t = m.cell_nodes[c];
-    bool inside = true;
-    for (int i = 0; i < 3 && inside; ++i) {
-      const int a = t[i], b = t[(i + 1) % 3];
-      const double cross = (m.node_x[b] - m.node_x[a]) * (y - m.node_y[a]) - (m.node_y[b] - m.node_y[a]) * (x - m.node_x[a]);
-      inside = cross >= -1e-14;
-    }
-    if (inside) return c;
-  }
-  return -1;
-}
-
-// |u| of a primitive state (h, u, v, ...)
-inline double speed_of(const double* P) { return std::sqrt(P[1] * P[1] + P[2] * P[2]); }
-
-// Running per-cell peaks and the output fields.
-template <class Model>
-class FieldRecorder {
- public:
-  FieldRecorder(const Solver<Model>& s, const ChuteProfile& chute, const Scene& scene)
-      : s_(s), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0) {
-    if (scene_.physical_frame) {  // per cell: the downslope direction's (x, z) in the physical frame
-      downslope_.resize(2 * static_cast<std::size_t>(s.n_cells()));
-      for (int c = 0; c < s.n_cells(); ++c) {
-        const auto d = chute.downslope(s.mesh().centroid_x[c]);
-        downslope_[2 * c] = d[0], downslope_[2 * c + 1] = d[2];
-      }
-    }
-  }
-
-  void track() {
-    for (int c = 0; c < s_.n_cells(); ++c) {
-      double P[Model::n_prim];
-      s_.primitive(c, P);
-      track(c, P[0], speed_of(P));
-    }
-  }
-  void track(int c, double h, double speed) {
-    h_max_[c] = std::max(h_max_[c], h);
-    speed_max_[c] = std::max(speed_max_[c], speed);
-  }
-
-  const std::vector<double>& h_max() const { return h_max_; }
-  const std::vector<double>& speed_max() const { return speed_max_; }
-  void restore(std::vector<double> h_max, std::vector<double> speed_max) {
-    h_max_ = std::move(h_max);
-    speed_max_ = std::move(speed_max);
-  }
-
-  // The output fields of the current state, in buffers kept from one output to the next (fresh
-  // memory costs a page fault per 4 KiB here, more than filling it).
-  const std::vector<CellField>& fields() const {
-    const int n = s_.n_cells();
-    const Mesh& m = s_.mesh();
-    if (fields_.empty()) {
-      for (const auto& [name, components] : std::initializer_list<std::pair<const char*, int>>{
-               {"h", 1}, {"velocity", 3}, {"speed", 1}, {"bed", 1}, {"surface", 1}, {"at_rest", 1}, {"h_max", 1}, {"speed_max", 1}})
-        fields_.push_back(CellField{name, components, std::vector<double>(static_cast<std::size_t>(components) * n)});
-      for (int k = 0; k < Model::n_outputs; ++k)
-        fields_.push_back(CellField{Model::output_names[k], 1, std::vector<double>(n)});
-      fields_[3].values = m.cell_bed;
-    }
-    double *h = fields_[0].values.data(), *vel = fields_[1].values.data(), *speed = fields_[2].values.data(),
-           *surface = fields_[4].values.data(), *rest = fields_[5].values.data();
-#pragma omp parallel for schedule(static)
-    for (int c = 0; c < n; ++c) {
-      double P[Model::n_prim];
-      s_.primitive(c, P);
-      const double sp = speed_of(P);
-      h[c] = P[0];
-      double* u = vel + 3 * static_cast<std::size_t>(c);
-      if (scene_.physical_frame) {  // u e_downslope + v e_y
-        u[0] = P[1] * downslope_[2 * c], u[1] = P[2], u[2] = P[1] * downslope_[2 * c + 1];
-      } else {
-        u[0] = P[1], u[1] = P[2], u[2] = 0.0;
-      }
-      speed[c] = sp;
-      surface[c] = m.cell_bed[c] + P[0];
-      rest[c] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
-      if constexpr (Model::n_outputs > 0) {
-        double o[Model::n_outputs];
-        s_.model().outputs(P, s_.slope(c), o);
-        for (int k = 0; k < Model::n_outputs; ++k) fields_[8 + k].values[c] = o[k];
-      }
-    }
-    std::copy(h_max_.begin(), h_max_.end(), fields_[6].values.begin());
-    std::copy(speed_max_.begin(), speed_max_.end(), fields_[7].values.begin());
-    return fields_;
-  }
-
- private:
-  const Solver<Model>& s_;
-  const Scene& scene_;
-  std::vector<double> h_max_, speed_max_;
-  std::vector<double> downslope_;
-  mutable std::vector<CellField> fields_;  // fields(): h, velocity, speed, bed, surface, at_rest, h_max, speed_max, the model's
-};
-
-std::vector<double> output_schedule(const Scene& sc) {
-  std::vector<double> t = sc.output_times;
-  t.push_back(0.0);
-  t.push_back(sc.end_time);
-  const long n = std::lround(std::floor(sc.end_time / sc.output_interval + 1e-9));
-  for (long k = 1; k <= n; ++k) t.push_back(std::min(sc.end_time, k * sc.output_interval));
-  std::sort(t.begin(), t.end());
-  std::vector<double> out;
-  for (double x : t)
-    if (out.empty() || x - out.back() > 1e-9 * std::max(1.0, sc.end_time)) out.push_back(x);
-  return out;
-}
-
-// Live progress on a terminal, plain periodic lines otherwise.
-class Progress {
- public:
-  Progress(bool quiet, double end) : quiet_(quiet), tty_(isatty(STDERR_FILENO)), end_(end), start_(now()) {}
-  void update(double t, long steps, bool force = false) {
-    if (quiet_) return;
-    const double wall = now() - start_;
-    if (!force && wall - last_ < (tty_ ? 0.25 : 10.0)) return;
-    last_ = wall;
-    const double rate = wall > 0 ? (steps - steps0_) / wall : 0.0;
-    const double eta = t > t0_ ? (end_ - t) * wall / (t - t0_) : 0.0;
-    char line[160];
-    std::snprintf(line, sizeof line, "t = %.4f s of %g s (%5.1f%%), %ld steps, %.0f steps/s, ETA %.0f s", t, end_,
-                  end_ > 0 ? 100.0 * t / end_ : 100.0, steps, rate, eta);
-    if (tty_) std::fprintf(stderr, "\r%s\033[K", line);
-    else std::fprintf(stderr, "%s\n", line);
-  }
-  void start(double t, long steps) { t0_ = t, steps0_ = steps; }
-  void finish() {
-    if (!quiet_ && tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-  bool quiet_, tty_;
-  double end_, start_, last_ = -1e9, t0_ = 0;
-  long steps0_ = 0;
-};
+using namespace run_detail;
 
 template <class Model>
 class Run {
@@ -658,7 +473,5 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
   return h.value();
 }
 
-template void set_initial_state(Solver<DryModel>&, const InitialCondition&);
-template void set_initial_state(Solver<MixtureModel>&, const InitialCondition&);
 
 }  // namespace granfv
