@@ -53,7 +53,9 @@ void Solver<Model>::reconstruct_cells() {
   constexpr int NPTS = 3 * NGP;
   // the gradients' four lanes: entries first_lane.. of a cell's record (primitives, surface)
   constexpr int first_lane = NP - 3, surface = 3;
-  static_assert(first_lane >= 0 && NP + 1 - first_lane == 4, "the gradients take four lanes: the primitives 1.. and the surface");
+  static_assert(NP == 3 || NP == 4,
+                "the gradients take four lanes: h, u, v and the surface (3 primitives) or u, v, the fourth primitive and "
+                "the surface (4 primitives); a model with more primitives needs a wider layout here");
   using Mask = long long __attribute__((vector_size(32)));
   const Mask gradient_lanes = {first_lane == 0 ? 0 : -1, -1, -1, -1}, surface_lane = {0, 0, 0, -1};
   auto load_lanes = [](const double* from) {
