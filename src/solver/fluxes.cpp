@@ -23,12 +23,12 @@ namespace granfv {
 
 using namespace solver_detail;
 
-template <class Model>
+template <FlowModel Model>
 double Solver<Model>::compute_fluxes() {
   return ngp_ == 1 ? compute_fluxes_at<1>() : compute_fluxes_at<2>();
 }
 
-template <class Model>
+template <FlowModel Model>
 template <int NGP>
 double Solver<Model>::compute_fluxes_at() {
   // The edges go in batches of batch_width, in the active list's order: their edge points are
@@ -104,7 +104,7 @@ double Solver<Model>::compute_fluxes_at() {
   return dt;
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::compute_drain_factors(const double* U, double dt) {
   // Draining time step (Bollermann, Chen, Kurganov & Noelle 2013): a cell never sends out more of
   // the first conserved quantity (h or m) than it holds; its outgoing fluxes are scaled by

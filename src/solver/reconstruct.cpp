@@ -23,7 +23,7 @@ namespace granfv {
 
 using namespace solver_detail;
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::reconstruct() {
   // one kernel per combination of the options it branches on, chosen once per call
   if (options_.order < 2) {
@@ -47,7 +47,7 @@ void Solver<Model>::reconstruct() {
   }
 }
 
-template <class Model>
+template <FlowModel Model>
 template <int NGP, bool SECOND, Limiter LIMITER>
 void Solver<Model>::reconstruct_cells() {
   constexpr int NPTS = 3 * NGP;

@@ -28,7 +28,7 @@ double PhaseTimes::total() const {
 }
 
 
-template <class Model>
+template <FlowModel Model>
 Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& model, const SchemeOptions& options,
                       std::vector<BoundaryCondition> conditions)
     : mesh_(mesh), chute_(chute), model_(model), options_(options), conditions_(std::move(conditions)),
@@ -144,7 +144,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   }
 }
 
-template <class Model>
+template <FlowModel Model>
 std::vector<int> Solver<Model>::source_cells(const Mesh& mesh, const std::vector<BoundaryCondition>& conditions) {
   // material comes in through an inflow boundary with depth and through a fixed depth > 0 (its
   // ghost): the cells beside them count as holding material, so a dry chute fills
@@ -157,7 +157,7 @@ std::vector<int> Solver<Model>::source_cells(const Mesh& mesh, const std::vector
   return cells;
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::build_active_set(const double* U, bool from_outside, bool freeze) {
   // the set (solver/active_set.hpp) from the seeds the model decides: cells with material, less
   // the films at rest when freezing
@@ -206,12 +206,12 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
 }
 
 
-template <class Model>
+template <FlowModel Model>
 int Solver<Model>::stages() const {
   return tableau_of(options_.time_integrator).stages;
 }
 
-template <class Model>
+template <FlowModel Model>
 double Solver<Model>::stage_outflow(double dt) const {
   double out = 0.0;
   for (int e : boundary_edges_) {
@@ -223,21 +223,21 @@ double Solver<Model>::stage_outflow(double dt) const {
   return out;
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::set_primitive(int c, const double* P) {
   double U[NC];
   model_.conserved(P, U);
   for (int v = 0; v < NC; ++v) mutable_cons(v)[c] = U[v];
 }
 
-template <class Model>
+template <FlowModel Model>
 double Solver<Model>::depth(int c) const {
   double local[NC];
   load<NC>(U_.data(), c, mesh_.n_cells, local);
   return model_.depth(local);
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::stale_primitive(int c, double* P) const {
   double local[NC], S[NS];
   load<NC>(U_.data(), c, mesh_.n_cells, local);
@@ -245,7 +245,7 @@ void Solver<Model>::stale_primitive(int c, double* P) const {
   for (int v = 0; v < NP; ++v) P[v] = S[v];
 }
 
-template <class Model>
+template <FlowModel Model>
 [[gnu::noinline]] void Solver<Model>::cell_primitives(int c, const double* Uc, double* out) const {
   // the cell in lane 0 of the model's batch: the bits of the batched callers
   CellLanes Ub[NC] = {}, Pb[NP], Yb{};
@@ -256,7 +256,7 @@ template <class Model>
   store_primitives(c, P, lanes::get(Yb, 0), out);
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::compute_primitives(const double* U) {
   const int n = mesh_.n_cells;
   constexpr int W = Model::implicit_step_lanes;
@@ -280,7 +280,7 @@ void Solver<Model>::compute_primitives(const double* U) {
   primitives_current_ = true;
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::fail(int c, const std::string& what) {
   std::ostringstream s;
   s << "step " << steps + 1 << " at t = " << time << " s: cell " << c << " at (x, y) = (" << mesh_.centroid_x[c] << ", "
@@ -290,7 +290,7 @@ void Solver<Model>::fail(int c, const std::string& what) {
   throw RunFailure(s.str());
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::start_stage(int stage, bool from_outside) {
   PhaseClock clock(times.seconds[0]);
   // the primitives come from the last update; after a change from outside, from U_
@@ -310,14 +310,14 @@ void Solver<Model>::start_stage(int stage, bool from_outside) {
   build_active_set(U_.data(), from_outside, true);
 }
 
-template <class Model>
+template <FlowModel Model>
 double Solver<Model>::stage_fluxes() {
   { PhaseClock clock(times.seconds[1]); reconstruct(); }
   PhaseClock clock(times.seconds[2]);
   return compute_fluxes();
 }
 
-template <class Model>
+template <FlowModel Model>
 double Solver<Model>::first_step(double dt_cfl, double dt_max, const SspTableau& rk, bool& to_dt_max) {
   if (std::min(dt_cfl, dt_max / rk.length) > active_.frozen_dt_bound()) {
     // an edge of a frozen film left out might have set a shorter step (a flow almost at rest):
@@ -337,7 +337,7 @@ double Solver<Model>::first_step(double dt_cfl, double dt_max, const SspTableau&
   return dt;
 }
 
-template <class Model>
+template <FlowModel Model>
 double Solver<Model>::step(double dt_max) {
   // SSP Runge–Kutta (solver/ssp.hpp): each stage an Euler step of the same dt from the active
   // set's cells, the step rk.length of them (docs/scheme.md, the step)
@@ -368,7 +368,7 @@ double Solver<Model>::step(double dt_max) {
   return step_length;
 }
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::restore_previous() {
   U_ = U0_;
   primitives_current_ = false;

@@ -10,6 +10,7 @@
 #include "common/aligned.hpp"
 #include "common/batch.hpp"
 #include "mesh/mesh.hpp"
+#include "models/model.hpp"
 #include "scheme/limiter.hpp"
 #include "scheme/options.hpp"
 #include "solver/active_set.hpp"
@@ -25,7 +26,7 @@ struct PhaseTimes {
   double total() const;
 };
 
-template <class Model>
+template <FlowModel Model>
 class Solver {
  public:
   static constexpr int NC = Model::n_cons;

@@ -31,7 +31,7 @@ constexpr int prefetch_distance = 8;
 
 }  // namespace solver_detail
 
-template <class Model>
+template <FlowModel Model>
 template <class T>
 T Solver<Model>::velocity_factor(T h, T M) const {
   // u = q * factor: 1/M where h^4 >= eps^4, else sqrt(2) h (h/M) / sqrt(h^4 + eps^4)
@@ -39,7 +39,7 @@ T Solver<Model>::velocity_factor(T h, T M) const {
   return h4 >= eps4_ ? 1.0 / M : std::sqrt(2.0) * h * (h / M) / lanes::sqrt(h4 + eps4_);
 }
 
-template <class Model>
+template <FlowModel Model>
 template <class T>
 inline void Solver<Model>::lane_primitives(const T* U, T* P, T& Y) const {
   // Desingularised velocity (Kurganov & Petrova 2007, eq. 2.17): u = sqrt(2) h q / sqrt(h^4 +
@@ -54,7 +54,7 @@ inline void Solver<Model>::lane_primitives(const T* U, T* P, T& Y) const {
   if constexpr (has_fraction) Y = U[0] > 0.0 ? U[Model::fraction_component] / U[0] : 0.0;
 }
 
-template <class Model>
+template <FlowModel Model>
 inline void Solver<Model>::store_primitives(int c, const double* P, double Y, double* out) const {
   for (int k = 0; k < NP; ++k) out[k] = P[k];
   const double depth = P[0];
@@ -68,7 +68,7 @@ inline void Solver<Model>::store_primitives(int c, const double* P, double Y, do
   if constexpr (has_fraction) out[NP + 1] = Y;
 }
 
-template <class Model>
+template <FlowModel Model>
 inline void Solver<Model>::ghost(const double* P, int e, double* G) const {
   // the ghost state at a boundary edge point, by the boundary's kind (solver/boundaries.hpp)
   const auto& bc = conditions_[mesh_.edge_boundary[e]];

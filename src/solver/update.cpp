@@ -23,7 +23,7 @@ namespace granfv {
 
 using namespace solver_detail;
 
-template <class Model>
+template <FlowModel Model>
 void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
   // A thin cell may not outrun its neighbourhood: |u| <= max over the cell and its neighbours
   // (ghost states across boundary edges: an inflow's prescribed state), at the stage's start, of
@@ -55,7 +55,7 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
   }
 }
 
-template <class Model>
+template <FlowModel Model>
 inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc,
                                           double& u, double& h) const {
   const int n = mesh_.n_cells;
@@ -111,7 +111,7 @@ inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const dou
   }
 }
 
-template <class Model>
+template <FlowModel Model>
 inline bool Solver<Model>::store_state(int c, const double* Uc, double* Uout) const {
   const int n = mesh_.n_cells;
   bool good = Uc[0] >= 0.0;
@@ -122,7 +122,7 @@ inline bool Solver<Model>::store_state(int c, const double* Uc, double* Uout) co
   return good;
 }
 
-template <class Model>
+template <FlowModel Model>
 double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
   const int n = mesh_.n_cells;
   constexpr int frac = Model::fraction_component >= 0 ? Model::fraction_component : 0;

@@ -83,28 +83,6 @@ TEST(MixtureClosure, EqualDensitiesCarryNoLoad) {
   }
 }
 
-TEST(MixtureModel, FluxConsistentConservativeAndRoundTrip) {
-  const MixtureModel model(table1());
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> depth(0, 0.5), speed(-3, 3), phi(0.4, 0.7), angle(0, 2 * M_PI);
-  for (int i = 0; i < 1000; ++i) {
-    double PL[4] = {depth(rng), speed(rng), speed(rng), phi(rng)}, PR[4] = {depth(rng), speed(rng), speed(rng), phi(rng)};
-    const double a = angle(rng), nx = std::cos(a), ny = std::sin(a);
-    double H[4], F[4], H1[4], H2[4];
-    central_upwind_flux(model, PL, PL, nx, ny, 0.8, true, H);
-    model.flux(PL, nx, ny, 0.8, F);
-    for (int v = 0; v < 4; ++v) EXPECT_NEAR(H[v], F[v], 1e-11 * (1 + std::abs(F[v])));
-    central_upwind_flux(model, PL, PR, nx, ny, 0.8, true, H1);
-    central_upwind_flux(model, PR, PL, -nx, -ny, 0.8, true, H2);
-    for (int v = 0; v < 4; ++v) EXPECT_NEAR(H1[v], -H2[v], 1e-11 * (1 + std::abs(H1[v])));
-    double U[4], Q[4];
-    model.conserved(PL, U);
-    model.primitive(U, PL[1], PL[2], Q);
-    EXPECT_NEAR(Q[0], PL[0], 1e-14);
-    if (PL[0] > 1e-6) EXPECT_NEAR(Q[3], PL[3], 1e-12);
-  }
-}
-
 TEST(MixtureModel, DilatancyRelaxesTowardsEquilibriumWithinBounds) {
   const MixtureModel model(table1(5.0, 1.0));
   const SlopeGeometry s{std::sin(0.5), std::cos(0.5), 0.0};

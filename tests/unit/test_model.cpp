@@ -1,4 +1,5 @@
-// Properties of the dry model and the central-upwind flux over random states and normals.
+// The dry model's own properties (its Coulomb projection, the dry state) and the batched
+// central-upwind flux; the properties every model shares are tests/unit/test_model_properties.cpp.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -21,66 +22,6 @@ struct RandomStates {
   std::pair<double, double> normal() { const double a = angle(rng); return {std::cos(a), std::sin(a)}; }
 };
 }  // namespace
-
-TEST(DryModel, CentralUpwindIsConsistentWithThePhysicalFlux) {
-  DryModel model;
-  RandomStates r;
-  for (int k = 0; k < 1000; ++k) {
-    double P[3], H[3], F[3];
-    r.prim(P);
-    const auto [nx, ny] = r.normal();
-    central_upwind_flux(model, P, P, nx, ny, 0.8, true, H);
-    model.flux(P, nx, ny, 0.8, F);
-    for (int v = 0; v < 3; ++v) EXPECT_NEAR(H[v], F[v], 1e-13 * (1 + std::abs(F[v])));
-  }
-}
-
-TEST(DryModel, CentralUpwindIsConservative) {
-  // the flux from L into R through n is minus the flux from R into L through -n
-  DryModel model;
-  RandomStates r;
-  for (int k = 0; k < 1000; ++k) {
-    double PL[3], PR[3], H1[3], H2[3];
-    r.prim(PL), r.prim(PR);
-    const auto [nx, ny] = r.normal();
-    central_upwind_flux(model, PL, PR, nx, ny, 0.7, true, H1);
-    central_upwind_flux(model, PR, PL, -nx, -ny, 0.7, true, H2);
-    for (int v = 0; v < 3; ++v) EXPECT_NEAR(H1[v], -H2[v], 1e-13 * (1 + std::abs(H1[v])));
-  }
-}
-
-TEST(DryModel, FluxIsRotationallyInvariant) {
-  // F(U)·n equals the rotation back of the x-flux of the rotated state
-  DryModel model;
-  RandomStates r;
-  for (int k = 0; k < 200; ++k) {
-    double P[3], F[3], Pr[3], Fr[3];
-    r.prim(P);
-    const auto [nx, ny] = r.normal();
-    model.flux(P, nx, ny, 1.0, F);
-    Pr[0] = P[0], Pr[1] = P[1] * nx + P[2] * ny, Pr[2] = -P[1] * ny + P[2] * nx;
-    model.flux(Pr, 1.0, 0.0, 1.0, Fr);
-    EXPECT_NEAR(F[0], Fr[0], 1e-13);
-    EXPECT_NEAR(F[1], Fr[1] * nx - Fr[2] * ny, 1e-12);
-    EXPECT_NEAR(F[2], Fr[1] * ny + Fr[2] * nx, 1e-12);
-  }
-}
-
-TEST(DryModel, LocalSpeedBoundsTheEigenvalues) {
-  DryModel model;
-  RandomStates r;
-  for (int k = 0; k < 1000; ++k) {
-    double PL[3], PR[3], H[3];
-    r.prim(PL), r.prim(PR);
-    const auto [nx, ny] = r.normal();
-    const double a = central_upwind_flux(model, PL, PR, nx, ny, 0.9, true, H);
-    for (const double* P : {PL, PR}) {
-      const double un = P[1] * nx + P[2] * ny, c = std::sqrt(9.81 * 0.9 * P[0]);
-      EXPECT_GE(a + 1e-14, std::abs(un) + (std::abs(un + c) > std::abs(un - c) ? c : -c));
-      EXPECT_GE(a + 1e-14, std::max(std::abs(un + c), std::abs(un - c)));
-    }
-  }
-}
 
 TEST(DryModel, RoundTripAndDryState) {
   DryModel model;
