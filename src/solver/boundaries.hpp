@@ -119,7 +119,7 @@ using BoundaryKindList = std::tuple<WallBoundary, OutflowBoundary, InflowBoundar
 template <class F>
 void with_boundary_kind(BoundaryKind kind, F&& f) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
-    ((static_cast<std::size_t>(kind) == I ? (f(std::tuple_element_t<I, BoundaryKindList>{}), true) : false) || ...);
+    (void)((static_cast<std::size_t>(kind) == I ? (f(std::tuple_element_t<I, BoundaryKindList>{}), true) : false) || ...);
   }(std::make_index_sequence<std::tuple_size_v<BoundaryKindList>>{});
 }
 
