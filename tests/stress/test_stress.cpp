@@ -75,11 +75,7 @@ template <class Model>
 Watch run_watched(Solver<Model>& s, double t_end, const Limits& lim = {},
                   const std::function<void(const Solver<Model>&)>& each_step = nullptr) {
   const Mesh& m = s.mesh();
-  auto mass = [&] {
-    double total = 0;
-    for (int c = 0; c < m.n_cells; ++c) total += s.cons(0)[c] * m.area[c];
-    return total;
-  };
+  auto mass = [&] { return test::total_mass(s); };
   const double mass0 = mass(), outflow0 = s.boundary_outflow;
   Watch w;
   while (s.time < t_end * (1 - 1e-14)) {

@@ -1,5 +1,6 @@
 // Helpers shared by the tests: unstructured gmsh meshes of rectangles with a bed, and runs.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,24 @@ inline Mesh rectangle(double x0, double x1, double y0, double y1, double size,
                       std::function<double(double, double)> bed = nullptr,
                       std::array<std::string, 4> names = {"wall", "wall", "wall", "wall"}) {
   return build_mesh(mesh_rectangle(x0, x1, y0, y1, size, names, bed));
+}
+
+// A wall for every mesh boundary name.
+inline std::vector<BoundaryCondition> walls(const Mesh& m) {
+  return std::vector<BoundaryCondition>(m.boundary_names.size(), BoundaryCondition{BoundaryKind::wall, {}});
+}
+
+// The first conserved quantity over the mesh (the dry model's volume, the mixture's mass).
+template <class Solver>
+double total_mass(const Solver& s) {
+  double m = 0;
+  for (int c = 0; c < s.n_cells(); ++c) m += s.cons(0)[c] * s.mesh().area[c];
+  return m;
+}
+
+// An emerged bump (a dry island) in the unit square: b = 0.3 - 2 r^2 around (0.5, 0.5), cut at 0.
+inline double island_bump(double x, double y) {
+  return std::max(0.0, 0.3 - 2.0 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)));
 }
 
 // One condition per mesh boundary name: "outflow" is transmissive, every other name a wall.

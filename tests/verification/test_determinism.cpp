@@ -88,8 +88,7 @@ std::vector<double> fill_dry_channel(const Mesh& mesh, BoundaryCondition inlet, 
   p.basal_friction_angle = 10 * deg;
   Solver<DryModel> s(mesh, flat, DryModel(p), opt, bc);
   while (s.time < 0.4) s.step(1.0);
-  *mass = 0.0;
-  for (int c = 0; c < mesh.n_cells; ++c) *mass += s.cons(0)[c] * mesh.area[c];
+  *mass = test::total_mass(s);
   return std::vector<double>(s.cons(0), s.cons(0) + 3 * static_cast<std::size_t>(mesh.n_cells));
 }
 }  // namespace

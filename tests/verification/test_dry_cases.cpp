@@ -14,18 +14,9 @@ using namespace granfv;
 namespace {
 constexpr double deg = M_PI / 180;
 
-std::vector<BoundaryCondition> walls(const Mesh& m) {
-  return std::vector<BoundaryCondition>(m.boundary_names.size(), BoundaryCondition{BoundaryKind::wall, {}});
-}
-
-double mass(const Solver<DryModel>& s) {
-  double m = 0;
-  for (int c = 0; c < s.n_cells(); ++c) m += s.cons(0)[c] * s.mesh().area[c];
-  return m;
-}
-
-// An emerged bump (a dry island) in the unit square: b = 0.3 - 2 r^2 around (0.5, 0.5), cut at 0.
-double bump(double x, double y) { return std::max(0.0, 0.3 - 2.0 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5))); }
+using test::walls;
+double mass(const Solver<DryModel>& s) { return test::total_mass(s); }
+const auto& bump = test::island_bump;
 }  // namespace
 
 TEST(LakeAtRest, EmergedAndImmersedBumpStayExactFor1000Steps) {

@@ -14,9 +14,7 @@ using namespace granfv;
 
 namespace {
 constexpr double deg = M_PI / 180;
-std::vector<BoundaryCondition> walls(const Mesh& m) {
-  return std::vector<BoundaryCondition>(m.boundary_names.size(), BoundaryCondition{BoundaryKind::wall, {}});
-}
+using test::walls;
 MixtureModel::Parameters table1() {
   MixtureModel::Parameters p;
   p.basal_friction_angle = 24 * deg;
@@ -115,7 +113,7 @@ TEST(MixtureConservation, MassExactSolidMassByTheDilatancyBudgetPhiBounded) {
 TEST(MixtureLimits, LakeAtRestOverAnEmergedBumpStaysExact) {
   // uniform phi: rho is the same everywhere, and the well-balanced bed source cancels the
   // pressure flux as for the dry model, across the shoreline too
-  auto bump = [](double x, double y) { return std::max(0.0, 0.3 - 2.0 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5))); };
+  const auto& bump = test::island_bump;
   const Mesh mesh = test::rectangle(0, 1, 0, 1, 0.04, bump);
   auto p = table1();
   Solver<MixtureModel> s(mesh, ChuteProfile(), MixtureModel(p), SchemeOptions{}, walls(mesh));
