@@ -175,7 +175,9 @@ OutputLock::OutputLock(const std::string& dir, const std::string& scene) {
   const std::string path = (std::filesystem::path(dir) / (scene + ".lock")).string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(path, "", "cannot create the run's lock file: " + os_error(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  const int locked = ::flock(fd_, LOCK_EX | LOCK_NB), err = errno;
+  if (locked != 0 && err != EWOULDBLOCK) return;  // a file system without locks (some network ones): run unlocked
+  if (locked != 0) {
     char pid[32] = {};
     const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
     ::close(fd_);
