@@ -143,11 +143,10 @@ commands = {
     "NonBlockingSystemCall": f'NonBlockingSystemCall "touch {MARK}";', "OnelabRun": f'OnelabRun("x", "touch {MARK}");',
     "Exit": "Exit;", "Abort": "Abort;", "Save": f'Save "{MARK}.msh";', "Print": f'Print "{MARK}.png";',
     "CreateDir": f'CreateDir "{MARK}_dir";', "DeleteFile": f'DeleteFile "{MARK}";',
-    "RenameFile": f'RenameFile "{MESH}", "{MARK}";', "Sleep": "Sleep 1000;", "Merge": '"Merge "/etc/hostname";',
+    "RenameFile": f'RenameFile "{MESH}", "{MARK}";', "Sleep": "Sleep 1000;", "Merge": 'Merge "/etc/hostname";',
     "ShapeFromFile": 'v() = ShapeFromFile("/etc/hostname");', "Plugin": "Plugin(Skin).Run;",
     "Solver": f'Solver.Executable0 = "touch {MARK}";',
 }
-commands["Merge"] = 'Merge "/etc/hostname";'
 for word, line in commands.items():
     d = new_dir(f"geo_{word}")
     geo = write(os.path.join(d, "evil.geo"), line + "\n" + GEO_BASE)
