@@ -227,6 +227,11 @@ void set_parameter(GeoParameters& params, const std::string& name, const std::st
   params.emplace_back(name, value);
 }
 
+// -setnumber's NAME VALUE words, pair by pair (main checks that they pair up)
+void set_parameters(GeoParameters& params, const std::vector<std::string>& words) {
+  for (std::size_t i = 0; i + 1 < words.size(); i += 2) set_parameter(params, words[i], words[i + 1]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -347,8 +352,7 @@ int main(int argc, char** argv) {
     if (*worker) {  // mesh in this process, send the triangulation back (the .geo is checked by the parent)
       show_gmsh_errors(true);
       GeoParameters params;
-      for (std::size_t i = 0; i + 1 < worker_setnumber.size(); i += 2)
-        set_parameter(params, worker_setnumber[i], worker_setnumber[i + 1]);
+      set_parameters(params, worker_setnumber);
       write_raw_mesh(worker_result, std::filesystem::path(worker_geo).extension() == ".msh"
                                         ? read_msh(worker_geo)
                                         : mesh_geo_in_process(worker_geo, params, worker_msh, worker_msh_version));
@@ -356,7 +360,7 @@ int main(int argc, char** argv) {
     }
     if (*mesh) {
       GeoParameters params;
-      for (std::size_t i = 0; i + 1 < setnumber.size(); i += 2) set_parameter(params, setnumber[i], setnumber[i + 1]);
+      set_parameters(params, setnumber);
       if (msh.empty()) msh = "meshes/" + std::filesystem::path(geo).stem().string() + ".msh";
       if (std::filesystem::path(geo).extension() != ".geo")
         throw InputError(geo, "", "expected a .geo file to mesh (found the extension '" + std::filesystem::path(geo).extension().string() + "')");
@@ -377,8 +381,7 @@ int main(int argc, char** argv) {
       Scene scene = read_scene(scene_path);
       if (!run_setnumber.empty() && std::filesystem::path(scene.mesh_file).extension() != ".geo")
         throw InputError("command line", "-setnumber", "the scene's mesh " + scene.mesh_file + " is not a .geo file, so it has no parameters to set");
-      for (std::size_t i = 0; i + 1 < run_setnumber.size(); i += 2)
-        set_parameter(scene.geo_parameters, run_setnumber[i], run_setnumber[i + 1]);
+      set_parameters(scene.geo_parameters, run_setnumber);
       if (all_cells) scene.numerics.active_set = false;
       RunOptions opt;
       opt.output_directory = out_dir;

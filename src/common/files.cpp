@@ -20,6 +20,18 @@ namespace {
 
 std::string os_error(int err) { return std::strerror(err); }
 
+// Writes all of text to fd (retrying interrupted and short writes); 0 or the errno that stopped it.
+int write_all(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : ENOSPC;
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
 void remove_quietly(const std::string& path) {
   std::error_code ignored;
   std::filesystem::remove(path, ignored);
@@ -48,17 +60,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".part";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw RunFailure("cannot write " + tmp + ": " + os_error(errno));
-  std::size_t done = 0;
-  int err = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      err = n < 0 ? errno : ENOSPC;
-      break;
-    }
-    done += static_cast<std::size_t>(n);
-  }
+  int err = write_all(fd, text);
   if (err == 0 && ::fsync(fd) != 0) err = errno;
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err != 0) {
@@ -157,17 +159,10 @@ RowFile& RowFile::operator=(RowFile&& o) noexcept {
 
 void RowFile::write(const std::string& rows) {
   const off_t start = ::lseek(fd_, 0, SEEK_END);
-  std::size_t done = 0;
-  while (done < rows.size()) {
-    const ssize_t n = ::write(fd_, rows.data() + done, rows.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : ENOSPC;
-      if (start >= 0 && ::ftruncate(fd_, start) != 0) {  // the partial row out again
-      }
-      throw RunFailure("cannot write " + path_ + ": " + os_error(err) + " (its complete rows are kept)");
+  if (const int err = write_all(fd_, rows); err != 0) {
+    if (start >= 0 && ::ftruncate(fd_, start) != 0) {  // the partial row out again; nothing more to do if not
     }
-    done += static_cast<std::size_t>(n);
+    throw RunFailure("cannot write " + path_ + ": " + os_error(err) + " (its complete rows are kept)");
   }
 }
 

@@ -183,11 +183,9 @@ RawMesh mesh_geo(const std::string& geo_path, const GeoParameters& parameters, c
   }
   const TempDirectory tmp;
   const std::string msh_tmp = msh_out.empty() ? "" : tmp.file("mesh.msh");
+  // the triangle limit is checked by the meshing itself, here or in the worker
   RawMesh raw = mesh_worker().empty() ? mesh_geo_in_process(geo_path, parameters, msh_tmp, msh_version)
                                       : mesh_geo_in_child(geo_path, parameters, msh_tmp, msh_version);
-  if (raw.triangles.size() > mesh_limits().max_triangles)
-    throw InputError(geo_path, "", "the mesh has " + std::to_string(raw.triangles.size()) + " triangles, more than the limit of " +
-                                       std::to_string(mesh_limits().max_triangles) + " (--max-triangles)");
   if (!msh_out.empty()) {  // only a valid mesh is written, whole or not at all
     require_valid_mesh(raw);
     const std::filesystem::path out(msh_out);

@@ -35,6 +35,14 @@ std::string read_text(const std::string& path, std::size_t max_bytes) {
   return s;
 }
 
+// a number as text that reads back to the same double
+std::string exact_text(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
 }  // namespace
 
 void use_mesh_worker(const std::string& executable) { worker_executable = executable; }
@@ -117,18 +125,8 @@ RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameter
   const std::string result = tmp.file("mesh.raw"), log = tmp.file("stderr");
   std::vector<std::string> args = {worker_executable, "mesh-worker", geo, result, "--max-triangles",
                                    std::to_string(limits_now.max_triangles)};
-  if (!msh_tmp.empty()) {
-    std::ostringstream v;
-    v.precision(17);
-    v << msh_version;
-    args.insert(args.end(), {"--msh", msh_tmp, "--msh-version", v.str()});
-  }
-  for (const auto& [name, value] : parameters) {
-    std::ostringstream v;
-    v.precision(17);
-    v << value;
-    args.insert(args.end(), {"--setnumber", name, v.str()});
-  }
+  if (!msh_tmp.empty()) args.insert(args.end(), {"--msh", msh_tmp, "--msh-version", exact_text(msh_version)});
+  for (const auto& [name, value] : parameters) args.insert(args.end(), {"--setnumber", name, exact_text(value)});
   if (geo_trusted()) args.push_back("--trust-geo");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
