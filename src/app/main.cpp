@@ -189,6 +189,7 @@ int command_verify(const std::string& name, double size, const std::string& vari
   using namespace verification;
   const CaseInfo& info = find_case(name);
   Variant v = find_variant(variant);
+  v.options = case_options(name, v.options);
   if (dry_depth >= 0) v.options.dry_depth = dry_depth;
   if (speed_limit_depth >= 0) v.options.speed_limit_depth = speed_limit_depth;
   if (desingularisation_depth >= 0) v.options.desingularisation_depth = desingularisation_depth;
@@ -364,7 +365,7 @@ int main(int argc, char** argv) {
   verify->add_option("case", verify_case, "the case (--list names them)");
   verify->add_option("--size", verify_size, "triangle size [m] (default: the case's)")->check(CLI::Range(1e-4, 10.0));
   verify->add_option("--variant", verify_variant, "scheme variant (--list names them)");
-  verify->add_option("--dry-depth", verify_dry_depth, "[numerics] dry_depth [m] for this run (default: the scheme's)");
+  verify->add_option("--dry-depth", verify_dry_depth, "[numerics] dry_depth [m] for this run (default: the case's film depth, or the scheme's)");
   verify->add_option("--speed-limit-depth", verify_speed_limit_depth, "[numerics] speed_limit_depth [m] for this run (0: off)");
   verify->add_option("--desingularisation-depth", verify_desingularisation_depth,
                      "[numerics] desingularisation_depth [m] for this run (0: u = q/h wherever h > 0)");

@@ -170,19 +170,24 @@ Setup make_setup(const std::string& name, double size) {
 }  // namespace
 
 const std::vector<CaseInfo>& cases() {
+  constexpr double water_film = 1e-9;  // [m] the thin-film depth of the water cases
   static const std::vector<CaseInfo> list = {
-      {"ritter", "Ritter dry-bed dam break, 1 m, t = 0.5 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, "dry front (h > 1 cm)"},
-      {"stoker", "Stoker wet-bed dam break, 5 mm on 1 mm, t = 6 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, "shock"},
-      {"thacker", "Thacker planar surface in a paraboloid, one period", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, ""},
-      {"bump_subcritical", "steady subcritical flow over a bump, q = 4.42", 0.1, {0.8, 0.4, 0.2, 0.1}, ""},
-      {"bump_transcritical", "steady transcritical flow over a bump, q = 1.53", 0.1, {0.8, 0.4, 0.2, 0.1}, ""},
+      {"ritter", "Ritter dry-bed dam break, 1 m, t = 0.5 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, "dry front (h > 1 cm)",
+       water_film},
+      {"stoker", "Stoker wet-bed dam break, 5 mm on 1 mm, t = 6 s", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, "shock",
+       water_film},
+      {"thacker", "Thacker planar surface in a paraboloid, one period", 0.05, {0.2, 0.1, 0.05, 0.025, 0.0125}, "",
+       water_film},
+      {"bump_subcritical", "steady subcritical flow over a bump, q = 4.42", 0.1, {0.8, 0.4, 0.2, 0.1}, "", water_film},
+      {"bump_transcritical", "steady transcritical flow over a bump, q = 1.53", 0.1, {0.8, 0.4, 0.2, 0.1}, "",
+       water_film},
       {"bump_jump", "steady transcritical flow over a bump with a hydraulic jump, q = 0.18", 0.1, {0.8, 0.4, 0.2, 0.1},
-       "hydraulic jump"},
+       "hydraulic jump", water_film},
       {"granular_dam_break", "granular dam break on 22 degrees, delta = 21, t = 5 s", 0.1, {0.4, 0.2, 0.1, 0.05},
        "dry front (h > 1 cm)"},
       {"sliding_cap", "Savage-Hutter parabolic cap on 40 degrees, delta = 24, t = 2 s", 0.1, {0.2, 0.1, 0.05, 0.025},
        "dry front (h > 1 mm)"},
-      {"vortex", "smooth vortex carried by a uniform flow, t = 1 s", 0.1, {0.2, 0.1, 0.05, 0.025}, ""},
+      {"vortex", "smooth vortex carried by a uniform flow, t = 1 s", 0.1, {0.2, 0.1, 0.05, 0.025}, "", water_film},
   };
   return list;
 }
@@ -201,6 +206,14 @@ const T& find_named(const std::vector<T>& list, const std::string& name, const s
 }  // namespace
 
 const CaseInfo& find_case(const std::string& name) { return find_named(cases(), name, "case"); }
+
+SchemeOptions case_options(const std::string& name, SchemeOptions options) {
+  if (const double film = find_case(name).film_depth; film > 0) {
+    options.dry_depth = film;
+    options.desingularisation_depth = film;
+  }
+  return options;
+}
 
 const std::vector<Variant>& variants() {
   static const std::vector<Variant> list = [] {

@@ -16,10 +16,17 @@ struct CaseInfo {
   double default_size;          // triangle size [m] the tests and docs quote
   std::vector<double> sizes;    // the resolutions of the chart, coarse to fine (>= 4)
   std::string front;            // what front_error measures ("" if none)
+  // Water cases (no basal friction) take this as dry_depth and desingularisation_depth: a
+  // nanometre, not the scheme's grain-scale 1e-5 m, whose films hold an error floor of about
+  // 2e-4 on Thacker's receding shore (docs/accuracy.md). 0: the scheme's defaults (granular).
+  double film_depth = 0;
 };
 
 const std::vector<CaseInfo>& cases();
 const CaseInfo& find_case(const std::string& name);  // throws InputError naming the choices
+
+// `options` with the case's film depth (CaseInfo::film_depth) where it has one.
+SchemeOptions case_options(const std::string& name, SchemeOptions options);
 
 struct CaseResult {
   std::string name;
