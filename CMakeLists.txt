@@ -59,7 +59,8 @@ add_library(granfv_core
   src/app/initial_state.cpp
   src/app/sweep.cpp
   src/verification/exact.cpp
-  src/verification/cases.cpp)
+  src/verification/cases.cpp
+  src/verification/consistency.cpp)
 target_include_directories(granfv_core PUBLIC src)
 # the sweep makes its chart with the source tree's tools/sweep_chart.py
 set_source_files_properties(src/app/sweep.cpp PROPERTIES COMPILE_DEFINITIONS GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

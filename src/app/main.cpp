@@ -5,9 +5,10 @@
 //              [MESHING]
 //   MESHING: [--trust-geo] [--mesh-time-limit S] [--max-triangles N] (mesh/geo_guard.hpp, mesh/mesh_process.hpp)
 //   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--limiter L] [--json FILE]
-//   granfv verify [CASE] [--size H] [--variant NAME] [--dry-depth D] [--speed-limit-depth D]
+//   granfv verify [CASE] [--size H] [--variant NAME] [--limiter L] [--dry-depth D] [--speed-limit-depth D]
 //                 [--desingularisation-depth D] [--threads N] [--csv]
 //                 [--cells-out CSV] [--list]
+//   granfv verify consistency [--model dry|mixture] [--size H] [--variant NAME] [--limiter L] [--csv]
 // Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM).
 #include <CLI/CLI.hpp>
 
@@ -38,6 +39,7 @@
 #include "models/registry.hpp"
 #include "solver/solver.hpp"
 #include "verification/cases.hpp"
+#include "verification/consistency.hpp"
 
 using namespace granfv;
 
@@ -184,11 +186,22 @@ int command_bench(const std::string& model, double cells_target, int steps, int 
   return code;
 }
 
-int command_verify(const std::string& name, double size, const std::string& variant, double dry_depth,
-                   double speed_limit_depth, double desingularisation_depth, bool csv, const std::string& cells_csv) {
+// the variant by name, with another limiter where one is given
+verification::Variant variant_with(const std::string& variant, const std::string& limiter) {
+  verification::Variant v = verification::find_variant(variant);
+  if (!limiter.empty()) {
+    v.options.limiter = limiter_named(limiter);
+    v.name += "+limiter-" + limiter;
+  }
+  return v;
+}
+
+int command_verify(const std::string& name, double size, const std::string& variant, const std::string& limiter,
+                   double dry_depth, double speed_limit_depth, double desingularisation_depth, bool csv,
+                   const std::string& cells_csv) {
   using namespace verification;
   const CaseInfo& info = find_case(name);
-  Variant v = find_variant(variant);
+  Variant v = variant_with(variant, limiter);
   v.options = case_options(name, v.options);
   if (dry_depth >= 0) v.options.dry_depth = dry_depth;
   if (speed_limit_depth >= 0) v.options.speed_limit_depth = speed_limit_depth;
@@ -210,6 +223,29 @@ int command_verify(const std::string& name, double size, const std::string& vari
   return 0;
 }
 
+// granfv verify consistency: the semi-discrete operator against the equations (docs/scheme.md)
+int command_consistency(const std::string& model, double size, const std::string& variant, const std::string& limiter,
+                        bool csv) {
+  using namespace verification;
+  const Variant v = variant_with(variant, limiter);
+  const ConsistencyResult r = consistency(model, size, v.options);
+  if (csv) {
+    std::printf("model,variant,size,cells,interior_cells");
+    for (const auto& c : r.components) std::printf(",weak_%s", c.c_str());
+    for (const auto& c : r.components) std::printf(",pointwise_%s", c.c_str());
+    std::printf("\n%s,%s,%g,%d,%d", r.model.c_str(), v.name.c_str(), r.size, r.cells, r.interior_cells);
+    for (double e : r.weak) std::printf(",%.6e", e);
+    for (double e : r.pointwise) std::printf(",%.6e", e);
+    std::printf("\n");
+    return 0;
+  }
+  std::printf("consistency of the %s model's semi-discrete operator, variant %s, size %g m: %d triangles (%d measured)\n",
+              r.model.c_str(), v.name.c_str(), r.size, r.cells, r.interior_cells);
+  for (std::size_t k = 0; k < r.components.size(); ++k)
+    std::printf("  %-4s weak %.4e  cell-wise L1 %.4e\n", r.components[k].c_str(), r.weak[k], r.pointwise[k]);
+  return 0;
+}
+
 int command_verify_list() {
   std::printf("cases (default triangle size; chart sizes):\n");
   for (const auto& c : verification::cases()) {
@@ -221,6 +257,8 @@ int command_verify_list() {
   for (const auto& v : verification::variants())
     std::printf("  %-20s order %d, %s, %s, %d Gauss point(s) per edge\n", v.name.c_str(), v.options.order,
                 to_string(v.options.limiter), to_string(v.options.time_integrator), v.options.edge_gauss_points);
+  std::printf("checks:\n  %-20s %s\n", "consistency",
+              "the semi-discrete operator against the equations, weak norm (--model dry|mixture, size 0.05 m)");
   return 0;
 }
 
@@ -361,8 +399,11 @@ int main(int argc, char** argv) {
   std::string verify_case, verify_variant = verification::variants().front().name;
   double verify_size = 0, verify_dry_depth = -1, verify_speed_limit_depth = -1, verify_desingularisation_depth = -1;
   bool verify_csv = false, verify_list = false;
-  std::string verify_cells;
+  std::string verify_cells, verify_model = "mixture", verify_limiter;
   verify->add_option("case", verify_case, "the case (--list names them)");
+  verify->add_option("--model", verify_model, "the consistency check's model: dry or mixture (default)");
+  verify->add_option("--limiter", verify_limiter, "the variant with this limiter instead")
+      ->check(CLI::IsMember({"minmod", "barth_jespersen", "none"}));
   verify->add_option("--size", verify_size, "triangle size [m] (default: the case's)")->check(CLI::Range(1e-4, 10.0));
   verify->add_option("--variant", verify_variant, "scheme variant (--list names them)");
   verify->add_option("--dry-depth", verify_dry_depth, "[numerics] dry_depth [m] for this run (default: the case's film depth, or the scheme's)");
@@ -423,8 +464,11 @@ int main(int argc, char** argv) {
     if (*verify) {
       if (verify_list) return command_verify_list();
       if (verify_case.empty()) throw InputError("command line", "verify", "give a case (granfv verify --list names them)");
-      return command_verify(verify_case, verify_size, verify_variant, verify_dry_depth, verify_speed_limit_depth,
-                            verify_desingularisation_depth, verify_csv, verify_cells);
+      if (verify_case == "consistency")
+        return command_consistency(verify_model, verify_size > 0 ? verify_size : 0.05, verify_variant, verify_limiter,
+                                   verify_csv);
+      return command_verify(verify_case, verify_size, verify_variant, verify_limiter, verify_dry_depth,
+                            verify_speed_limit_depth, verify_desingularisation_depth, verify_csv, verify_cells);
     }
     if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_limiter, bench_json);
     if (*run) {

@@ -200,10 +200,17 @@ void Solver<Model>::reconstruct_cells() {
     }
     // values at the edge points, and the well-balanced bed source
     //   -weight grad b = -weight grad w + grad(pressure)   (SPEC §4), cell average:
-    //   (1/|T|) sum_edges l sum_g w_g p(U_g) n  -  weight(U_c) grad w_c
+    //   (1/|T|) sum_edges l sum_g w_g p_c(h_g) n  -  weight(U_c) grad w_c
+    // p_c(h_g): the pressure of the edge point's depth with the cell's other primitives and
+    // cos zeta, so the source's coefficient is the cell's weight: it tends to -weight grad b.
+    // With each point's own (its density, its cos zeta) it tended to that plus
+    // (h²/2) grad(rho g cos zeta), which cancelled the same part of the flux divergence
+    // (docs/scheme.md, "The equations discretised").
     double sbx = 0.0, sby = 0.0;
+    double Pc[NP];  // the cell's primitives, the edge point's depth in Pc[0]
+    for (int v = 0; v < NP; ++v) Pc[v] = P[v];
     for (int i = 0; i < 3; ++i) {
-      const int e = faces.edge[i], j = i == 2 ? 0 : i + 1;
+      const int j = i == 2 ? 0 : i + 1;
       double pressure_sum = 0.0;
       double* out = &pts_[static_cast<std::size_t>(geo.slot[i])];
       for (int g = 0; g < NGP; ++g) {
@@ -229,10 +236,8 @@ void Solver<Model>::reconstruct_cells() {
             // weight * tilt, would be the same only if exactly integrated; with the edge rule a
             // small pool on a steep ramp (the stress block's) received a net force that grew
             // without bound around a lake at rest.
-            double F[NP];
-            F[0] = flat_depth;
-            for (int v = 1; v < NP; ++v) F[v] = Q[v];
-            pressure_sum += gauss_weight[g] * model_.pressure(F, gp_cos_[e * NGP + g]);
+            Pc[0] = flat_depth;
+            pressure_sum += gauss_weight[g] * model_.pressure(Pc, geo.cos_zeta);
           }
           if (!(Q[0] > 0.0)) {
             for (int v = 0; v < NP; ++v) Q[v] = 0.0;
@@ -244,7 +249,10 @@ void Solver<Model>::reconstruct_cells() {
             Q[1] *= factor;  // the primitives' velocity (u, v)
             Q[2] *= factor;
           }
-          if (!partial) pressure_sum += gauss_weight[g] * model_.pressure(Q, gp_cos_[e * NGP + g]);
+          if (!partial) {
+            Pc[0] = Q[0];
+            pressure_sum += gauss_weight[g] * model_.pressure(Pc, geo.cos_zeta);
+          }
         }
         for (int v = 0; v < NP; ++v) out[g * NQ + v] = Q[v];
         if constexpr (has_fraction) out[g * NQ + NP] = self[NP + 1];

@@ -381,6 +381,29 @@ void Solver<Model>::restore_previous() {
   active_cell_steps -= last_active_;
 }
 
+template <FlowModel Model>
+void Solver<Model>::semi_discrete_rhs(std::vector<double>& R) {
+  stage_time_ = time;
+  compute_primitives(U_.data());
+  build_active_set(U_.data(), true, false);
+  stage_fluxes();
+  const int n = mesh_.n_cells;
+  R.assign(static_cast<std::size_t>(NC) * n, 0.0);
+  for (const int c : active_.cells()) {
+    const CellFaces& faces = faces_[c];
+    double Uc[NC], S[NC];
+    load<NC>(U_.data(), c, n, Uc);
+    model_.explicit_source(Uc, slope_[c], S);
+    for (int i = 0; i < 3; ++i) {
+      const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+      for (int v = 0; v < NC; ++v) S[v] -= faces.signed_len[i] * H[v] * faces.inv_area;
+    }
+    S[Model::momentum_x] += bed_source_[2 * c];
+    S[Model::momentum_y] += bed_source_[2 * c + 1];
+    for (int v = 0; v < NC; ++v) R[static_cast<std::size_t>(v) * n + c] = S[v];
+  }
+}
+
 #define GRANFV_INSTANTIATE(M) \
   template class Solver<M>;
 GRANFV_EACH_MODEL(GRANFV_INSTANTIATE)

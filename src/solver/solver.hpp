@@ -64,6 +64,11 @@ class Solver {
   double step(double dt_max);
   // Undoes the last step (state, time, counters): for failures found after it.
   void restore_previous();
+  // The semi-discrete operator at the current state, one stage's explicit right-hand side:
+  // R = S(U) + bed source - (1/|T|) sum over edges of length times flux, per cell, R[v * n + c].
+  // No draining, implicit step or thin-film safeguard; the state and time stay. For the
+  // consistency check (verification/consistency.cpp).
+  void semi_discrete_rhs(std::vector<double>& R);
 
   double time = 0.0;
   long steps = 0;

@@ -412,6 +412,8 @@ case("bench --threads -3", ["bench", "--threads", "-3"], 2, "--threads")
 case("verify --size -1", ["verify", "thacker", "--size", "-1"], 2, "--size")
 case("verify --size 0", ["verify", "thacker", "--size", "0"], 2, "--size")
 case("verify an unknown case", ["verify", "nosuch"], 2, "nosuch")
+case("verify consistency with an unknown model", ["verify", "consistency", "--model", "fluid"], 2, "--model")
+case("verify with an unknown limiter", ["verify", "thacker", "--limiter", "vanleer"], 2, "--limiter")
 case("an unknown command", ["frobnicate"], 2, "subcommand")
 
 

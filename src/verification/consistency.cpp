@@ -1,0 +1,161 @@
+#include "verification/consistency.hpp"
+
+#include <cmath>
+#include <functional>
+
+#include "common/error.hpp"
+#include "mesh/gmsh_io.hpp"
+#include "models/dry.hpp"
+#include "models/mixture.hpp"
+#include "solver/solver.hpp"
+
+namespace granfv::verification {
+namespace {
+
+constexpr double deg = M_PI / 180;
+// the domain, and the box inside it where the test functions live and the cells are measured
+constexpr double x0 = 0.0, x1 = 2.0, y0 = -0.6, y1 = 0.6;
+constexpr double bx0 = 0.25, bx1 = 1.75, by0 = -0.35, by1 = 0.35;
+
+double bed(double x, double y) { return 0.03 * std::exp(-((x - 1) * (x - 1) + y * y) / 0.08); }
+
+// the prescribed primitives (h, u, v[, phi]): smooth, wet, phi varying
+void fields(double x, double y, double* P, int np) {
+  P[0] = 0.1 + 0.02 * std::sin(2 * x + 1) * std::cos(3 * y);
+  P[1] = 1.0 + 0.2 * std::cos(1.5 * x - y);
+  P[2] = 0.3 * std::sin(x + 2 * y);
+  if (np > 3) P[3] = 0.55 + 0.04 * std::sin(3 * x + 2 * y + 0.5);
+}
+
+// test functions: a smooth bump on the box, and it times a wave along and across
+double test_function(int k, double x, double y) {
+  const double xi = (x - bx0) / (bx1 - bx0), eta = (y - by0) / (by1 - by0);
+  if (xi <= 0 || xi >= 1 || eta <= 0 || eta >= 1) return 0.0;
+  const double bump = std::pow(std::sin(M_PI * xi) * std::sin(M_PI * eta), 2);
+  return k == 0 ? bump : k == 1 ? bump * std::sin(2 * M_PI * xi) : bump * std::cos(2 * M_PI * eta);
+}
+constexpr int n_tests = 3;
+
+// Dunavant's 7-point rule on the triangle (degree 5): barycentric (a, b, b) and permutations
+struct QuadPoint {
+  double l0, l1, l2, w;
+};
+constexpr double a1 = 0.059715871789770, b1 = 0.470142064105115, a2 = 0.797426985353087, b2 = 0.101286507323456;
+constexpr double w0 = 0.225, w1 = 0.132394152788506, w2 = 0.125939180544827;
+constexpr QuadPoint quadrature[7] = {{1.0 / 3, 1.0 / 3, 1.0 / 3, w0}, {a1, b1, b1, w1}, {b1, a1, b1, w1}, {b1, b1, a1, w1},
+                                     {a2, b2, b2, w2},                {b2, a2, b2, w2}, {b2, b2, a2, w2}};
+
+template <class Model>
+ConsistencyResult check(const Model& model, const std::string& name, double size, const SchemeOptions& options) {
+  constexpr int NC = Model::n_cons, NP = Model::n_prim;
+  const ChuteProfile chute({ChuteSegment{x1 - x0, 40 * deg, 20 * deg}}, x0);
+  const Mesh m = build_mesh(mesh_rectangle(x0, x1, y0, y1, size, {"wall", "wall", "wall", "wall"}, bed));
+  Solver<Model> solver(m, chute, model, options, {BoundaryCondition{BoundaryKind::wall, {}}});
+
+  auto conserved_at = [&](double x, double y, double* U) {
+    double P[NP];
+    fields(x, y, P, NP);
+    model.conserved(P, U);
+  };
+  // the flux along (nx, ny) at a point
+  auto flux_at = [&](double x, double y, double nx, double ny, double* F) {
+    double P[NP];
+    fields(x, y, P, NP);
+    model.flux(P, nx, ny, std::cos(chute.zeta(x)), F);
+  };
+  // the equations' right-hand side at a point, grad b the cell's (the mesh's linear bed)
+  auto rhs_at = [&](double x, double y, const std::array<double, 2>& grad_b, double* R) {
+    constexpr double d = 1e-3;  // fourth-order central differences of the flux
+    double Fp[NC], Fm[NC], Fpp[NC], Fmm[NC];
+    for (int v = 0; v < NC; ++v) R[v] = 0.0;
+    for (int dir = 0; dir < 2; ++dir) {
+      const double nx = dir == 0, ny = dir == 1;
+      flux_at(x + d * nx, y + d * ny, nx, ny, Fp);
+      flux_at(x - d * nx, y - d * ny, nx, ny, Fm);
+      flux_at(x + 2 * d * nx, y + 2 * d * ny, nx, ny, Fpp);
+      flux_at(x - 2 * d * nx, y - 2 * d * ny, nx, ny, Fmm);
+      for (int v = 0; v < NC; ++v) R[v] -= (8 * (Fp[v] - Fm[v]) - (Fpp[v] - Fmm[v])) / (12 * d);
+    }
+    double U[NC], S[NC], P[NP];
+    conserved_at(x, y, U);
+    model.explicit_source(U, chute.local(x), S);
+    fields(x, y, P, NP);
+    const double weight = model.weight(P, std::cos(chute.zeta(x)));
+    for (int v = 0; v < NC; ++v) R[v] += S[v];
+    R[Model::momentum_x] -= weight * grad_b[0];
+    R[Model::momentum_y] -= weight * grad_b[1];
+  };
+
+  const int n = m.n_cells;
+  std::vector<double> exact(static_cast<std::size_t>(NC) * n, 0.0);
+  for (int c = 0; c < n; ++c) {
+    const auto& nodes = m.cell_nodes[c];
+    double Uavg[NC] = {}, Ravg[NC] = {};
+    for (const auto& q : quadrature) {
+      const double x = q.l0 * m.node_x[nodes[0]] + q.l1 * m.node_x[nodes[1]] + q.l2 * m.node_x[nodes[2]];
+      const double y = q.l0 * m.node_y[nodes[0]] + q.l1 * m.node_y[nodes[1]] + q.l2 * m.node_y[nodes[2]];
+      double U[NC], R[NC];
+      conserved_at(x, y, U);
+      rhs_at(x, y, m.cell_bed_gradient[c], R);
+      for (int v = 0; v < NC; ++v) Uavg[v] += q.w * U[v], Ravg[v] += q.w * R[v];
+    }
+    for (int v = 0; v < NC; ++v) {
+      solver.mutable_cons(v)[c] = Uavg[v];
+      exact[static_cast<std::size_t>(v) * n + c] = Ravg[v];
+    }
+  }
+  std::vector<double> R;
+  solver.semi_discrete_rhs(R);
+
+  ConsistencyResult r;
+  r.model = name;
+  r.size = size;
+  r.cells = n;
+  for (int v = 0; v < NC; ++v) {
+    double worst = 0.0, err = 0.0, norm = 0.0;
+    for (int k = 0; k < n_tests; ++k) {
+      double e = 0.0, s = 0.0;
+      for (int c = 0; c < n; ++c) {
+        const double psi = test_function(k, m.centroid_x[c], m.centroid_y[c]) * m.area[c];
+        const std::size_t i = static_cast<std::size_t>(v) * n + c;
+        e += (R[i] - exact[i]) * psi;
+        s += std::abs(exact[i] * psi);
+      }
+      worst = std::max(worst, std::abs(e) / s);
+    }
+    int interior = 0;
+    for (int c = 0; c < n; ++c) {
+      const double x = m.centroid_x[c], y = m.centroid_y[c];
+      if (x <= bx0 || x >= bx1 || y <= by0 || y >= by1) continue;
+      const std::size_t i = static_cast<std::size_t>(v) * n + c;
+      err += std::abs(R[i] - exact[i]) * m.area[c];
+      norm += std::abs(exact[i]) * m.area[c];
+      ++interior;
+    }
+    r.interior_cells = interior;
+    r.weak.push_back(worst);
+    r.pointwise.push_back(err / norm);
+  }
+  return r;
+}
+
+}  // namespace
+
+ConsistencyResult consistency(const std::string& model, double size, const SchemeOptions& options) {
+  if (model == "dry") {
+    ConsistencyResult r = check(DryModel(DryModel::Parameters{}), model, size, options);
+    r.components = {"h", "hu", "hv"};
+    return r;
+  }
+  if (model == "mixture") {
+    MixtureModel::Parameters p;
+    p.solid_density = 2700;
+    p.fluid_density = 1100;
+    ConsistencyResult r = check(MixtureModel(p), model, size, options);
+    r.components = {"m", "m_s", "mu", "mv"};
+    return r;
+  }
+  throw InputError("verify consistency", "--model", "unknown model \"" + model + "\" (expected dry or mixture)");
+}
+
+}  // namespace granfv::verification
