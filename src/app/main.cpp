@@ -9,6 +9,7 @@
 //                 [--desingularisation-depth D] [--threads N] [--csv]
 //                 [--cells-out CSV] [--list]
 //   granfv verify consistency [--model dry|mixture] [--size H] [--variant NAME] [--limiter L] [--csv]
+//   granfv verify release [--variant NAME] [--limiter L]
 // Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM).
 #include <CLI/CLI.hpp>
 
@@ -246,6 +247,27 @@ int command_consistency(const std::string& model, double size, const std::string
   return 0;
 }
 
+// granfv verify release: the varying-fraction release at orders 1 and 2, three sizes, against a
+// finer second-order run (docs/scheme.md)
+int command_release(const std::string& variant, const std::string& limiter) {
+  using namespace verification;
+  const Variant second = variant_with(variant, limiter), first = variant_with("o1-euler", "");
+  const double reference_size = 0.0125;
+  const ReleaseResult ref = mixture_release(reference_size, second.options);
+  std::printf("mixture release, reference: %s at %g m (%d triangles, %ld steps)\n", second.name.c_str(), reference_size,
+              ref.cells, ref.steps);
+  std::printf("size,cells,h_first_vs_second,h_second_vs_reference,h_first_vs_reference,ms_first_vs_second,"
+              "ms_second_vs_reference,ms_first_vs_reference\n");
+  for (double size : {0.1, 0.05, 0.025}) {
+    const ReleaseResult a = mixture_release(size, first.options), b = mixture_release(size, second.options);
+    std::printf("%g,%d,%.4e,%.4e,%.4e,%.4e,%.4e,%.4e\n", size, a.cells, release_distance(a.depth, b.depth),
+                release_distance(b.depth, ref.depth), release_distance(a.depth, ref.depth),
+                release_distance(a.solid, b.solid), release_distance(b.solid, ref.solid),
+                release_distance(a.solid, ref.solid));
+  }
+  return 0;
+}
+
 int command_verify_list() {
   std::printf("cases (default triangle size; chart sizes):\n");
   for (const auto& c : verification::cases()) {
@@ -259,6 +281,8 @@ int command_verify_list() {
                 to_string(v.options.limiter), to_string(v.options.time_integrator), v.options.edge_gauss_points);
   std::printf("checks:\n  %-20s %s\n", "consistency",
               "the semi-discrete operator against the equations, weak norm (--model dry|mixture, size 0.05 m)");
+  std::printf("  %-20s %s\n", "release",
+              "a mixture release with varying phi on an arc: orders 1 and 2 at 0.1, 0.05, 0.025 m against 0.0125 m");
   return 0;
 }
 
@@ -464,6 +488,7 @@ int main(int argc, char** argv) {
     if (*verify) {
       if (verify_list) return command_verify_list();
       if (verify_case.empty()) throw InputError("command line", "verify", "give a case (granfv verify --list names them)");
+      if (verify_case == "release") return command_release(verify_variant, verify_limiter);
       if (verify_case == "consistency")
         return command_consistency(verify_model, verify_size > 0 ? verify_size : 0.05, verify_variant, verify_limiter,
                                    verify_csv);

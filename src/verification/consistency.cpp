@@ -1,5 +1,6 @@
 #include "verification/consistency.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -140,6 +141,75 @@ ConsistencyResult check(const Model& model, const std::string& name, double size
 }
 
 }  // namespace
+
+ReleaseResult mixture_release(double size, const SchemeOptions& options) {
+  constexpr double length = 4.0, half_width = 0.6, bin = 0.1;
+  const ChuteProfile chute({ChuteSegment{length, 35 * deg, 15 * deg}}, 0.0);
+  const Mesh m = build_mesh(mesh_rectangle(0, length, -half_width, half_width, size, {"wall", "wall", "wall", "wall"}));
+  MixtureModel::Parameters p;
+  p.basal_friction_angle = 25 * deg;
+  const MixtureModel model(p);
+  Solver<MixtureModel> solver(m, chute, model, options, {BoundaryCondition{BoundaryKind::wall, {}}});
+  // the cap h = 0.1 (1 - r²/R²)² about (0.8, 0), R = 0.35 m, averaged by the 7-point rule
+  auto primitives = [](double x, double y, double* P) {
+    const double r2 = ((x - 0.8) * (x - 0.8) + y * y) / (0.35 * 0.35);
+    P[0] = r2 < 1 ? 0.1 * (1 - r2) * (1 - r2) : 0.0;
+    P[1] = P[2] = 0.0;
+    P[3] = 0.55 + 0.05 * std::tanh((x - 0.8) / 0.15);
+  };
+  for (int c = 0; c < m.n_cells; ++c) {
+    const auto& nodes = m.cell_nodes[c];
+    double Uavg[4] = {};
+    for (const auto& q : quadrature) {
+      const double x = q.l0 * m.node_x[nodes[0]] + q.l1 * m.node_x[nodes[1]] + q.l2 * m.node_x[nodes[2]];
+      const double y = q.l0 * m.node_y[nodes[0]] + q.l1 * m.node_y[nodes[1]] + q.l2 * m.node_y[nodes[2]];
+      double P[4], U[4];
+      primitives(x, y, P);
+      model.conserved(P, U);
+      for (int v = 0; v < 4; ++v) Uavg[v] += q.w * U[v];
+    }
+    for (int v = 0; v < 4; ++v) solver.mutable_cons(v)[c] = Uavg[v];
+  }
+  constexpr double end = 0.4;
+  while (solver.time < end * (1 - 1e-14)) solver.step(end - solver.time);
+
+  ReleaseResult r;
+  r.size = size;
+  r.cells = m.n_cells;
+  r.steps = solver.steps;
+  const int nx = static_cast<int>(std::lround(length / bin)), ny = static_cast<int>(std::lround(2 * half_width / bin));
+  r.depth.assign(static_cast<std::size_t>(nx) * ny, 0.0);
+  r.solid.assign(r.depth.size(), 0.0);
+  // each cell's content spread over the bins by its 64 sub-triangles (centroids of the
+  // triangle's split into 8 x 8), so cells larger than a bin are binned right too
+  constexpr int split = 8;
+  for (int c = 0; c < m.n_cells; ++c) {
+    const auto& nodes = m.cell_nodes[c];
+    const double h = solver.depth(c) * m.area[c] / (bin * bin * split * split);
+    const double ms = solver.cons(MixtureModel::MS)[c] * m.area[c] / (bin * bin * split * split);
+    auto add = [&](double l1, double l2) {
+      const double l0 = 1 - l1 - l2;
+      const double x = l0 * m.node_x[nodes[0]] + l1 * m.node_x[nodes[1]] + l2 * m.node_x[nodes[2]];
+      const double y = l0 * m.node_y[nodes[0]] + l1 * m.node_y[nodes[1]] + l2 * m.node_y[nodes[2]];
+      const int i = std::clamp(static_cast<int>(x / bin), 0, nx - 1);
+      const int j = std::clamp(static_cast<int>((y + half_width) / bin), 0, ny - 1);
+      r.depth[static_cast<std::size_t>(i) * ny + j] += h;
+      r.solid[static_cast<std::size_t>(i) * ny + j] += ms;
+    };
+    for (int a = 0; a < split; ++a)
+      for (int b = 0; a + b < split; ++b) {
+        add((a + 1.0 / 3) / split, (b + 1.0 / 3) / split);
+        if (a + b < split - 1) add((a + 2.0 / 3) / split, (b + 2.0 / 3) / split);
+      }
+  }
+  return r;
+}
+
+double release_distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0, norm = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d += std::abs(a[i] - b[i]), norm += std::abs(b[i]);
+  return d / norm;
+}
 
 ConsistencyResult consistency(const std::string& model, double size, const SchemeOptions& options) {
   if (model == "dry") {

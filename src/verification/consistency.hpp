@@ -28,4 +28,18 @@ struct ConsistencyResult {
 // model: "dry" or "mixture"; the fields vary in phi (mixture) and the chute in zeta.
 ConsistencyResult consistency(const std::string& model, double size, const SchemeOptions& options);
 
+// A moving case with a varying fraction: a smooth cap of mixture (phi 0.50 to 0.60 along the
+// slope, no dilatancy) released on an arc from 35 to 15 degrees, delta = 25 degrees, to 0.4 s.
+// The final depth and solid mass per unit area, averaged onto square bins of 0.1 m, for
+// comparing runs on different meshes.
+struct ReleaseResult {
+  double size = 0;
+  int cells = 0;
+  long steps = 0;
+  std::vector<double> depth, solid;  // per bin: the mean h and m_s
+};
+ReleaseResult mixture_release(double size, const SchemeOptions& options);
+// relative L1 distance of two runs' binned fields (sum |a - b| / sum |b|)
+double release_distance(const std::vector<double>& a, const std::vector<double>& b);
+
 }  // namespace granfv::verification

@@ -72,3 +72,25 @@ TEST(Consistency, TwoGaussPointsUnlimitedAndFirstOrderAreConsistentToo) {
     }
   }
 }
+
+TEST(Consistency, MixtureReleaseAtFirstAndSecondOrderConvergesToOneSolution) {
+  // relative L1 of the binned depth, granfv verify release: first against second order 0.100,
+  // 0.060, 0.031; second order against the 0.0125 m run 0.056, 0.023; first 0.144, 0.069, 0.031
+  const ReleaseResult ref = mixture_release(0.0125, SchemeOptions{});
+  SchemeOptions first;
+  first.order = 1;
+  first.time_integrator = TimeIntegrator::euler;
+  std::vector<double> between, second_error, first_error;
+  for (double size : {0.1, 0.05, 0.025}) {
+    const ReleaseResult a = mixture_release(size, first), b = mixture_release(size, SchemeOptions{});
+    between.push_back(release_distance(a.depth, b.depth));
+    second_error.push_back(release_distance(b.depth, ref.depth));
+    first_error.push_back(release_distance(a.depth, ref.depth));
+    EXPECT_LT(release_distance(a.solid, b.solid), 1.1 * between.back()) << size;  // the solid goes with the depth
+  }
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_LT(between[k], 0.65 * between[k - 1]) << k;       // at order >= 0.6 (measured 0.75, 0.93)
+    EXPECT_LT(first_error[k], 0.55 * first_error[k - 1]) << k;  // measured 1.06, 1.16
+  }
+  EXPECT_LT(second_error[1], 0.5 * second_error[0]);  // measured 1.30 (the last pair nears the reference)
+}
