@@ -102,6 +102,18 @@ struct MixtureModel {
     return U[M];
   }
   double mass_of_prim(const double* P) const { return density(P[3]) * P[0]; }
+  // The transported fraction m_s / m of primitives: rho_s~ phi / rho(phi).
+  double fraction(const double* P) const {
+    const double rho = density(P[3]);
+    return rho > 0.0 ? param.solid_density * P[3] / rho : 0.0;
+  }
+  // The fraction at a reconstructed point of a cell whose own is Y (= m_s / m of its state):
+  // Y moved by the fraction's change from the cell's phi to the point's, within [0, 1]; exactly
+  // Y where the point has the cell's phi (order 1: the donor cell's value, to the bit).
+  double fraction_at(double Y, const double* cell, const double* point) const {
+    if (point[3] == cell[3]) return Y;
+    return std::clamp(Y + (fraction(point) - fraction(cell)), 0.0, 1.0);
+  }
 
   template <class T>  // T: double or a Batch of cells or edge points
   void conserved(const T* P, T* U) const {

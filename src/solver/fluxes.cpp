@@ -71,17 +71,22 @@ double Solver<Model>::compute_fluxes_at() {
       }
     }
     if constexpr (has_fraction) {
-      // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor cell's
-      // value (Larrouturou 1991): Y stays within its neighbours' range, so 0 <= Y <= 1 exactly
-      // The donor's Y from its side's record; through a wall, outflow or fixed-depth boundary the
+      // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor side's
+      // value at the edge (Larrouturou 1991 upwinding, with the reconstructed Y: second order;
+      // the update pulls it toward the donor cell's where a species would run out,
+      // compute_fraction_limits). The donor's Y from its side's records (the mean of the
+      // Gauss points': the midpoint's); through a wall, outflow or fixed-depth boundary the
       // ghost carries the inside cell's fraction, through an inflow or a discharge the prescribed one.
+      auto side_fraction = [](const double* points) {
+        return NGP == 1 ? points[NP] : 0.5 * (points[NP] + points[NQ + NP]);
+      };
       Batch from_left = {}, from_right = {}, left_always = {};
       for (int l = 0; l < count; ++l) {
         const int e = active_.edges()[first + l];
         const double* left = &pts_[static_cast<std::size_t>(e) * 2 * NGP * NQ];
-        from_left[l] = left[NP];
+        from_left[l] = side_fraction(left);
         if (mesh_.edge_cells[e][1] >= 0) {
-          from_right[l] = left[NGP * NQ + NP];
+          from_right[l] = side_fraction(left + NGP * NQ);
         } else if (const auto& bc = conditions_[mesh_.edge_boundary[e]]; prescribes_fraction_[mesh_.edge_boundary[e]]) {
           double Ug[NC];
           model_.conserved(bc.inflow.data(), Ug);
@@ -124,9 +129,44 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
   }
 }
 
+template <FlowModel Model>
+void Solver<Model>::compute_fraction_limits(const double* U, double dt) {
+  // The edge fractions Y_e differ from the donor's Y_c, so a cell could send out more of one
+  // species than it holds. Its theta in [0, 1] (the update applies theta H_f + (1 - theta) H_m Y_c
+  // on its outgoing edges) keeps both:
+  //   dt (A Y_c + theta D) <= Y_c M,   dt (A (1 - Y_c) - theta D) <= (1 - Y_c) M,
+  // A the applied outgoing mass flux (draining included: A dt <= M = m |T|), D the same weighted
+  // by Y_e - Y_c. theta = 1 (the edge values) unless a bound binds.
+  if constexpr (has_fraction) {
+    const int na = static_cast<int>(active_.cells().size());
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < na; ++k) {
+      const int c = active_.cells()[k];
+      const CellFaces& faces = faces_[c];
+      const double Yc = cell_[static_cast<std::size_t>(c) * NS + NP + 1];
+      double A = 0.0, D = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+        const double a = applied_length(c, faces, i, H[0]) * H[0];
+        if (a > 0.0) {  // leaves the cell, at this side's edge fraction (compute_fluxes_at's)
+          const double* points = &pts_[static_cast<std::size_t>(geometry_[c].slot[i])];
+          const double Ye = ngp_ == 1 ? points[NP] : 0.5 * (points[NP] + points[NQ + NP]);
+          A += a;
+          D += a * (Ye - Yc);
+        }
+      }
+      const double room = std::max(0.0, U[c] * faces.area / dt - A);
+      double theta = 1.0;
+      if (D > 0.0 && D > Yc * room) theta = 0.999999 * Yc * room / D;
+      if (D < 0.0 && -D > (1.0 - Yc) * room) theta = 0.999999 * (1.0 - Yc) * room / -D;
+      fraction_theta_[c] = theta;
+    }
+  }
+}
 
 #define GRANFV_INSTANTIATE(M) \
   template double Solver<M>::compute_fluxes(); \
+  template void Solver<M>::compute_fraction_limits(const double*, double); \
   template void Solver<M>::compute_drain_factors(const double*, double);
 GRANFV_EACH_MODEL(GRANFV_INSTANTIATE)
 #undef GRANFV_INSTANTIATE

@@ -255,7 +255,12 @@ void Solver<Model>::reconstruct_cells() {
           }
         }
         for (int v = 0; v < NP; ++v) out[g * NQ + v] = Q[v];
-        if constexpr (has_fraction) out[g * NQ + NP] = self[NP + 1];
+        if constexpr (has_fraction) {
+          // the fraction at the point, from the model (the cell's Y moved with the point's
+          // reconstructed primitives); a dry point keeps the cell's
+          const double Y = self[NP + 1];
+          out[g * NQ + NP] = Q[0] > 0.0 ? model_.fraction_at(Y, P, Q) : Y;
+        }
       }
       sbx += pressure_sum * geo.lnx[i];
       sby += pressure_sum * geo.lny[i];

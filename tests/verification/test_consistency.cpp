@@ -45,9 +45,9 @@ SchemeOptions scheme(int order, Limiter limiter, int gauss_points) {
   return o;
 }
 
-// the components whose order is asserted: every one but the mixture's solid mass, whose flux
-// takes the donor cell's fraction (first order by design, Larrouturou 1991; docs/scheme.md)
-std::vector<int> asserted(const std::string& model) { return model == "dry" ? std::vector{0, 1, 2} : std::vector{0, 2, 3}; }
+// every component, the mixture's solid mass included (its flux took the donor cell's fraction,
+// first order: weak order 0.6, until the edge fraction was reconstructed)
+std::vector<int> asserted(const std::string& model) { return model == "dry" ? std::vector{0, 1, 2} : std::vector{0, 1, 2, 3}; }
 
 }  // namespace
 
@@ -74,8 +74,8 @@ TEST(Consistency, TwoGaussPointsUnlimitedAndFirstOrderAreConsistentToo) {
 }
 
 TEST(Consistency, MixtureReleaseAtFirstAndSecondOrderConvergesToOneSolution) {
-  // relative L1 of the binned depth, granfv verify release: first against second order 0.100,
-  // 0.060, 0.031; second order against the 0.0125 m run 0.056, 0.023; first 0.144, 0.069, 0.031
+  // relative L1 of the binned depth, granfv verify release: first against second order 0.099,
+  // 0.059, 0.031; second order against the 0.0125 m run 0.056, 0.022; first 0.144, 0.069, 0.031
   const ReleaseResult ref = mixture_release(0.0125, SchemeOptions{});
   SchemeOptions first;
   first.order = 1;
@@ -89,7 +89,7 @@ TEST(Consistency, MixtureReleaseAtFirstAndSecondOrderConvergesToOneSolution) {
     EXPECT_LT(release_distance(a.solid, b.solid), 1.1 * between.back()) << size;  // the solid goes with the depth
   }
   for (int k = 1; k < 3; ++k) {
-    EXPECT_LT(between[k], 0.65 * between[k - 1]) << k;       // at order >= 0.6 (measured 0.75, 0.93)
+    EXPECT_LT(between[k], 0.65 * between[k - 1]) << k;       // at order >= 0.6 (measured 0.74, 0.94)
     EXPECT_LT(first_error[k], 0.55 * first_error[k - 1]) << k;  // measured 1.06, 1.16
   }
   EXPECT_LT(second_error[1], 0.5 * second_error[0]);  // measured 1.30 (the last pair nears the reference)
