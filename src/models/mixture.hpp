@@ -107,12 +107,13 @@ struct MixtureModel {
     const double rho = density(P[3]);
     return rho > 0.0 ? param.solid_density * P[3] / rho : 0.0;
   }
-  // The fraction at a reconstructed point of a cell whose own is Y (= m_s / m of its state):
-  // Y moved by the fraction's change from the cell's phi to the point's, within [0, 1]; exactly
-  // Y where the point has the cell's phi (order 1: the donor cell's value, to the bit).
-  double fraction_at(double Y, const double* cell, const double* point) const {
+  // The fraction at a reconstructed point of a cell whose own is Y (= m_s / m of its state) and
+  // whose primitives `cell` have the fraction `cell_fraction` (= fraction(cell)): Y moved by the
+  // fraction's change from the cell's phi to the point's, within [0, 1]; exactly Y where the
+  // point has the cell's phi (order 1: the donor cell's value, to the bit).
+  double fraction_at(double Y, double cell_fraction, const double* cell, const double* point) const {
     if (point[3] == cell[3]) return Y;
-    return std::clamp(Y + (fraction(point) - fraction(cell)), 0.0, 1.0);
+    return std::clamp(Y + (fraction(point) - cell_fraction), 0.0, 1.0);
   }
 
   template <class T>  // T: double or a Batch of cells or edge points

@@ -41,10 +41,7 @@ void Solver<Model>::budget_explicit(int stage, double dt, const SspTableau& rk) 
     load<NC>(U_.data(), c, n, Ue);
     model_.explicit_source(Ue, slope_[c], S);
     for (int i = 0; i < 3; ++i) {  // the update's applied flux (explicit_stage)
-      const double* flux = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
-      double H[NC];
-      for (int v = 0; v < NC; ++v) H[v] = flux[v];
-      if constexpr (has_fraction) H[Model::fraction_component] += fraction_correction(c, faces, i, flux);
+      const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
       const double f = applied_length(c, faces, i, H[0]);
       for (int v = 0; v < NC; ++v) {
         divergence[v] += f * H[v];

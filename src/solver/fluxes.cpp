@@ -112,7 +112,8 @@ template <FlowModel Model>
 void Solver<Model>::compute_drain_factors(const double* U, double dt) {
   // Draining time step (Bollermann, Chen, Kurganov & Noelle 2013): a cell never sends out more of
   // the first conserved quantity (h or m) than it holds; its outgoing fluxes are scaled by
-  // min(1, content / (dt * outflow)).
+  // min(1, content / (dt * outflow)). A transported fraction's fluxes are limited in the same
+  // pass (limit_fraction).
   const int na = static_cast<int>(active_.cells().size());
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
@@ -126,41 +127,53 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
     const double out = part[0] + part[1] + part[2];
     const double content = U[c] * faces.area;
     drain_[c] = (out * dt > content) ? content / (out * dt) : 1.0;
+    if constexpr (has_fraction) limit_fraction(c, faces, drain_[c], content, dt);
+  }
+}
+
+template <FlowModel Model>
+inline void Solver<Model>::limit_fraction(int c, const CellFaces& faces, double drain, double content, double dt) {
+  // The edge fractions Y_e differ from the donor's Y_c, so a cell could send out more of one
+  // species than it holds. On its outgoing edges the fraction's flux becomes
+  // H_f + (1 - theta) (H_m Y_c - H_f), theta in [0, 1] the largest that keeps both:
+  //   dt (A Y_c + theta D) <= Y_c M,   dt (A (1 - Y_c) - theta D) <= (1 - Y_c) M,
+  // A the applied outgoing mass flux (the draining factor `drain` included: A dt <= M, the
+  // content), D the same weighted by Y_e - Y_c. An edge's fraction flux is read and written
+  // only by its donor: no race.
+  if constexpr (has_fraction) {
+    constexpr int fr = Model::fraction_component;
+    const double Yc = cell_[static_cast<std::size_t>(c) * NS + NP + 1];
+    double A = 0.0, D = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+      const double length = drain * faces.signed_len[i];
+      if (length * H[0] > 0.0) {  // leaves the cell
+        A += length * H[0];
+        D += length * (H[fr] - H[0] * Yc);
+      }
+    }
+    const double room = std::max(0.0, content / dt - A);
+    double theta = 1.0;
+    if (D > 0.0 && D > Yc * room) theta = 0.999999 * Yc * room / D;
+    if (D < 0.0 && -D > (1.0 - Yc) * room) theta = 0.999999 * (1.0 - Yc) * room / -D;
+    if (theta < 1.0) {
+      for (int i = 0; i < 3; ++i) {
+        double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+        if (faces.signed_len[i] * H[0] > 0.0) H[fr] += (1.0 - theta) * (H[0] * Yc - H[fr]);
+      }
+    }
   }
 }
 
 template <FlowModel Model>
 void Solver<Model>::compute_fraction_limits(const double* U, double dt) {
-  // The edge fractions Y_e differ from the donor's Y_c, so a cell could send out more of one
-  // species than it holds. Its theta in [0, 1] (the update applies theta H_f + (1 - theta) H_m Y_c
-  // on its outgoing edges) keeps both:
-  //   dt (A Y_c + theta D) <= Y_c M,   dt (A (1 - Y_c) - theta D) <= (1 - Y_c) M,
-  // A the applied outgoing mass flux (draining included: A dt <= M = m |T|), D the same weighted
-  // by Y_e - Y_c. theta = 1 (the edge values) unless a bound binds.
-  if constexpr (has_fraction) {
-    const int na = static_cast<int>(active_.cells().size());
+  // limit_fraction for every active cell, undrained (numerics.draining off; with it,
+  // compute_drain_factors calls it)
+  const int na = static_cast<int>(active_.cells().size());
 #pragma omp parallel for schedule(static)
-    for (int k = 0; k < na; ++k) {
-      const int c = active_.cells()[k];
-      const CellFaces& faces = faces_[c];
-      const double Yc = cell_[static_cast<std::size_t>(c) * NS + NP + 1];
-      double A = 0.0, D = 0.0;
-      for (int i = 0; i < 3; ++i) {
-        const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
-        const double a = applied_length(c, faces, i, H[0]) * H[0];
-        if (a > 0.0) {  // leaves the cell, at this side's edge fraction (compute_fluxes_at's)
-          const double* points = &pts_[static_cast<std::size_t>(geometry_[c].slot[i])];
-          const double Ye = ngp_ == 1 ? points[NP] : 0.5 * (points[NP] + points[NQ + NP]);
-          A += a;
-          D += a * (Ye - Yc);
-        }
-      }
-      const double room = std::max(0.0, U[c] * faces.area / dt - A);
-      double theta = 1.0;
-      if (D > 0.0 && D > Yc * room) theta = 0.999999 * Yc * room / D;
-      if (D < 0.0 && -D > (1.0 - Yc) * room) theta = 0.999999 * (1.0 - Yc) * room / -D;
-      fraction_theta_[c] = theta;
-    }
+  for (int k = 0; k < na; ++k) {
+    const int c = active_.cells()[k];
+    limit_fraction(c, faces_[c], 1.0, U[c] * faces_[c].area, dt);
   }
 }
 

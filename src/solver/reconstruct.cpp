@@ -209,6 +209,8 @@ void Solver<Model>::reconstruct_cells() {
     double sbx = 0.0, sby = 0.0;
     double Pc[NP];  // the cell's primitives, the edge point's depth in Pc[0]
     for (int v = 0; v < NP; ++v) Pc[v] = P[v];
+    double cell_fraction = 0.0;  // the model's fraction of the cell's primitives
+    if constexpr (has_fraction) cell_fraction = model_.fraction(P);
     for (int i = 0; i < 3; ++i) {
       const int j = i == 2 ? 0 : i + 1;
       double pressure_sum = 0.0;
@@ -259,7 +261,7 @@ void Solver<Model>::reconstruct_cells() {
           // the fraction at the point, from the model (the cell's Y moved with the point's
           // reconstructed primitives); a dry point keeps the cell's
           const double Y = self[NP + 1];
-          out[g * NQ + NP] = Q[0] > 0.0 ? model_.fraction_at(Y, P, Q) : Y;
+          out[g * NQ + NP] = Q[0] > 0.0 ? model_.fraction_at(Y, cell_fraction, P, Q) : Y;
         }
       }
       sbx += pressure_sum * geo.lnx[i];

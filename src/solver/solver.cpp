@@ -124,7 +124,6 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   bed_source_.assign(2 * static_cast<std::size_t>(n), 0.0);
   flux_.assign(static_cast<std::size_t>(mesh_.n_edges) * NC, 0.0);
   drain_.assign(n + 1, 1.0);  // drain_[n]: the outside of a boundary edge, never drained
-  fraction_theta_.assign(n, 1.0);
   for (int e = 0; e < mesh_.n_edges; ++e)
     if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
   // per cell, the shortest step the edges of a film at rest there allow: their largest wave speed
@@ -352,8 +351,8 @@ double Solver<Model>::step(double dt_max) {
     const double dt_cfl = stage_fluxes();
     if (stage == 0) dt = first_step(dt_cfl, dt_max, rk, to_dt_max);
     PhaseClock clock(times.seconds[3]);
-    if (options_.draining) compute_drain_factors(U_.data(), dt);
-    if constexpr (has_fraction) compute_fraction_limits(U_.data(), dt);
+    if (options_.draining) compute_drain_factors(U_.data(), dt);  // and the fraction's limits
+    else if constexpr (has_fraction) compute_fraction_limits(U_.data(), dt);
     outflow += rk.increment_weight[stage] * stage_outflow(dt);
     if (!budget_cells_.empty()) budget_explicit(stage, dt, rk);
     source += rk.implicit_weight[stage] * update(U_.data(), U0_.data(), rk.start_weight[stage], dt, U_.data());

@@ -138,7 +138,10 @@ class Solver {
   template <int NGP>
   double compute_fluxes_at();
   void compute_drain_factors(const double* U, double dt);
-  void compute_fraction_limits(const double* U, double dt);  // the transported fraction's theta
+  // where a cell's edge fractions would send out more of a species than it holds, pulls its
+  // outgoing edges' fraction fluxes toward its cell fraction (in flux_): for every active cell
+  // without draining (with it, compute_drain_factors does it; limit_fraction, below)
+  void compute_fraction_limits(const double* U, double dt);
   // A stage's update of active cell k before its implicit part: Uc, and the velocity u and the
   // depth h that part reads.
   void explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc, double& u,
@@ -211,7 +214,6 @@ class Solver {
   std::vector<double> bed_source_;            // per cell: x, y (well-balanced -weight grad b)
   AlignedVector<double> flux_;                // per edge: NC components (per unit length)
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
-  std::vector<double> fraction_theta_;        // per cell: the share of its edge fractions it sends (compute_fraction_limits)
   std::vector<int> boundary_edges_;
   long last_active_ = 0;  // the cells of the last step's active set
   std::vector<double> film_dt_bound_;   // per cell: the shortest step the edges of a film at rest there allow
@@ -219,9 +221,8 @@ class Solver {
   // What the update applies of edge i's flux per unit flux: its signed length, times the donor's
   // draining factor (numerics.draining)
   double applied_length(int c, const CellFaces& faces, int i, double mass_flux) const;
-  // what the update adds to the transported fraction's flux H through local edge i of cell c
-  // (per unit applied length): 0 unless the donor's theta pulls its edge fraction in
-  double fraction_correction(int c, const CellFaces& faces, int i, const double* H) const;
+  // compute_fraction_limits for one cell, its draining factor and content given
+  void limit_fraction(int c, const CellFaces& faces, double drain, double content, double dt);
   // the budget's parts of one stage: before its update (which overwrites the stage's state), the
   // explicit increments; after it, the rest
   void budget_explicit(int stage, double dt, const SspTableau& rk);

@@ -83,17 +83,6 @@ inline double Solver<Model>::applied_length(int c, const CellFaces& faces, int i
 }
 
 template <FlowModel Model>
-inline double Solver<Model>::fraction_correction(int c, const CellFaces& faces, int i, const double* H) const {
-  // the donor's theta pulls its edge fraction toward its cell's (compute_fraction_limits):
-  // theta H_f + (1 - theta) H_m Y_d = H_f + (1 - theta) (H_m Y_d - H_f)
-  constexpr int fr = Model::fraction_component >= 0 ? Model::fraction_component : 0;
-  const int donor = (H[0] > 0.0) == (faces.signed_len[i] > 0.0) ? c : faces.nb[i];
-  if (donor < 0 || fraction_theta_[donor] == 1.0) return 0.0;
-  const double Yd = cell_[static_cast<std::size_t>(donor) * NS + NP + 1];
-  return (1.0 - fraction_theta_[donor]) * (H[0] * Yd - H[fr]);
-}
-
-template <FlowModel Model>
 inline void Solver<Model>::ghost(const double* P, int e, double* G) const {
   // the ghost state at a boundary edge point, by the boundary's kind (solver/boundaries.hpp)
   const auto& bc = conditions_[mesh_.edge_boundary[e]];

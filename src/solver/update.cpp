@@ -71,14 +71,7 @@ inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const dou
   for (int i = 0; i < 3; ++i) {
     const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
     const double f = applied_length(c, faces, i, H[0]);
-    if constexpr (has_fraction) {  // the fraction's flux with the donor's pull (0 mostly: the same bits)
-      double Hc[NC];
-      for (int v = 0; v < NC; ++v) Hc[v] = H[v];
-      Hc[Model::fraction_component] += fraction_correction(c, faces, i, H);
-      for (int v = 0; v < NC; ++v) acc[v] += f * Hc[v];
-    } else {
-      for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
-    }
+    for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
   }
   double Ue[NC], S[NC];
   load<NC>(Ustage, c, n, Ue);
