@@ -40,6 +40,7 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
     for (double v : sc.dry.basal_parameters) h.number(v);
   }
   if (sc.arrival_depth_given) h.number(sc.arrival_depth);
+  if (sc.gate) h.text("gate"), h.number(sc.gate_x), h.number(sc.gate_opening_time);  // hashed when given
   const auto& mx = sc.mixture;
   for (double v : {mx.gravity, mx.basal_friction_angle, mx.solid_density, mx.fluid_density, mx.critical_solid_fraction,
                    mx.permeability, mx.fluid_viscosity, mx.drag_coefficient, mx.dilatancy_k1, mx.dilatancy_k2, sc.initial.solid_fraction})

@@ -38,6 +38,7 @@ class Run {
 
   RunSummary execute() {
     const auto wall_start = std::chrono::steady_clock::now();
+    if (sc_.gate) set_gate();
     set_initial_state(solver_, sc_.initial);
     const double mass0 = total_mass(solver_);
     if (!(mass0 > 0.0))
@@ -218,6 +219,25 @@ class Run {
       if (entry.is_directory(ec) && (is_output_name(f) || f == sc_.name + ".lock"))
         throw InputError(entry.path().string(), "", "is a directory where the run writes a file of scene " + sc_.name);
     }
+  }
+
+  // [gate]: the interior edges whose two nodes lie on x = gate_x
+  void set_gate() {
+    const double tolerance = 1e-9 * std::max(1.0, std::abs(sc_.gate_x));
+    std::vector<int> edges;
+    for (int e = 0; e < mesh_.n_edges; ++e) {
+      const auto [a, b] = mesh_.edge_nodes[e];
+      if (!mesh_.is_boundary(e) && std::abs(mesh_.node_x[a] - sc_.gate_x) <= tolerance &&
+          std::abs(mesh_.node_x[b] - sc_.gate_x) <= tolerance)
+        edges.push_back(e);
+    }
+    if (edges.empty()) {
+      std::ostringstream s;
+      s << "no interior edge of the mesh " << sc_.mesh_file << " lies on x = " << sc_.gate_x
+        << " (expected the x of a line of mesh nodes across the flow, e.g. 0 for geo/flume_strip.geo)";
+      throw InputError(sc_.file, "[gate] x", s.str());
+    }
+    solver_.set_gate(std::move(edges), sc_.gate_opening_time);
   }
 
   void locate_probes() {

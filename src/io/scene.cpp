@@ -200,7 +200,7 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   sc.file = path;
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   Section top(path, "", &root,
-              {"name", "description", "mesh", "chute", "model", "initial", "boundaries", "time", "numerics", "output"});
+              {"name", "description", "mesh", "chute", "model", "initial", "boundaries", "gate", "time", "numerics", "output"});
   sc.name = top.any_string("name", std::filesystem::path(path).stem().string());
   if (const std::string why = invalid_name_reason(sc.name); !why.empty())
     top.fail("name", "\"" + sc.name + "\" " + why + " (the name becomes file names: expected 1 to 100 of A-Z a-z 0-9 _ . -, "
@@ -423,6 +423,15 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
     if (t < 0 || t > sc.end_time) time.fail("output_times", "every time must lie in [0, end]; found " + std::to_string(t));
   sc.max_steps = static_cast<long>(time.number_or("max_steps", 1e8, 1.0, 1e15));
   sc.min_time_step = time.number_or("min_time_step", 1e-10, 0.0, INFINITY, " s");
+
+  // [gate]
+  if (const toml::table* g = sub(path, root, "gate", false)) {
+    Section gate(path, "gate", g, {"x", "opening_time"});
+    sc.gate = true;
+    if (!g->contains("x")) gate.fail("x", "missing (expected the mesh's x of the gate's line of edges, in m)");
+    sc.gate_x = gate.number("x", -INFINITY, INFINITY, " m");
+    sc.gate_opening_time = gate.number("opening_time", 0.0, INFINITY, " s");
+  }
 
   // [numerics]
   Section num(path, "numerics", sub(path, root, "numerics", false),

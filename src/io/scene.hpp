@@ -71,6 +71,10 @@ struct Scene {
   long max_steps = 100000000;
   double min_time_step = 1e-10;
   SchemeOptions numerics;
+  // [gate]: a wall across the flow along the mesh line x = gate_x that opens linearly over
+  // gate_opening_time [s] (Solver::set_gate)
+  bool gate = false;
+  double gate_x = 0.0, gate_opening_time = 0.0;
   // output
   std::string output_directory = "out";
   bool physical_frame = true;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <cstring>
 #include <numeric>
 #include <sstream>
@@ -313,7 +314,59 @@ template <FlowModel Model>
 double Solver<Model>::stage_fluxes() {
   { PhaseClock clock(times.seconds[1]); reconstruct(); }
   PhaseClock clock(times.seconds[2]);
-  return compute_fluxes();
+  const double dt = compute_fluxes();
+  if (!gate_edges_.empty()) apply_gate();
+  return dt;
+}
+
+template <FlowModel Model>
+void Solver<Model>::set_gate(std::vector<int> edges, double opening_time) {
+  for (int e : edges)
+    if (e < 0 || e >= mesh_.n_edges || mesh_.is_boundary(e)) throw std::invalid_argument("set_gate: not an interior edge");
+  gate_edges_ = std::move(edges);
+  gate_opening_ = opening_time;
+}
+
+template <FlowModel Model>
+void Solver<Model>::apply_gate() {
+  // The open share f of the gate at the stage's time: each side's cell sees f H + (1 - f) W
+  // through the edge, H the edge's flux and W the central-upwind flux against the cell's mirror
+  // image (a wall's: no mass, the pressure and the reflection's momentum). The mass is f H:
+  // the edge's flux, scaled, conservative. The momentum is H (the edge's, unscaled) plus
+  // (1 - f) (W - H) as each side's momentum source, so where W = H (a lake at rest across the
+  // gate) nothing changes, to the bit. Closed (f = 0) the edge is a wall on both sides.
+  const double open = gate_opening_ > 0.0 ? std::clamp(stage_time_ / gate_opening_, 0.0, 1.0) : 1.0;
+  if (open >= 1.0) return;
+  for (const int e : gate_edges_) {
+    if (!active_.edge_in(e)) continue;
+    double* H = &flux_[static_cast<std::size_t>(e) * NC];
+    const double momentum[2] = {H[Model::momentum_x], H[Model::momentum_y]};
+    for (int v = 0; v < NC; ++v)
+      if (v != Model::momentum_x && v != Model::momentum_y) H[v] *= open;
+    for (int side = 0; side < 2; ++side) {
+      const int c = mesh_.edge_cells[e][side];
+      const double sign = side == 0 ? 1.0 : -1.0;  // the cell's outward normal
+      const double nx = sign * mesh_.edge_nx[e], ny = sign * mesh_.edge_ny[e];
+      double wall[NC] = {};
+      for (int g = 0; g < ngp_; ++g) {
+        const double* P = &pts_[((static_cast<std::size_t>(e) * 2 + side) * ngp_ + g) * NQ];
+        if (!(P[0] > 0.0)) continue;
+        double G[NP];
+        for (int v = 0; v < NP; ++v) G[v] = P[v];
+        const double un = P[1] * nx + P[2] * ny;
+        G[1] = P[1] - 2.0 * un * nx;
+        G[2] = P[2] - 2.0 * un * ny;
+        double W[NC];
+        central_upwind_flux(model_, P, G, nx, ny, gp_cos_[e * ngp_ + g], options_.rest_preserving, W);
+        const double weight = ngp_ == 1 ? 1.0 : gauss_w_[g];
+        for (int v = 0; v < NC; ++v) wall[v] += weight * W[v];
+      }
+      // along the edge's normal (the update applies it with the cell's sign): only momentum
+      const double scale = (1.0 - open) * mesh_.edge_length[e] * faces_[c].inv_area;
+      bed_source_[2 * c] -= scale * (sign * wall[Model::momentum_x] - momentum[0]) * sign;
+      bed_source_[2 * c + 1] -= scale * (sign * wall[Model::momentum_y] - momentum[1]) * sign;
+    }
+  }
 }
 
 template <FlowModel Model>

@@ -98,6 +98,11 @@ class Solver {
                             // (friction, drag, dilatancy), the thin-film safeguards, round-off clamps
   };
   void set_budget_cells(std::vector<int> cells);
+
+  // A gate (docs/scheme.md, "Gates"): interior edges that are walls at t = 0 and open
+  // linearly over opening_time [s] (0: open from the start). While the open share f < 1 each
+  // edge passes f times its flux, and each side feels 1 - f times a wall's.
+  void set_gate(std::vector<int> edges, double opening_time);
   const std::vector<int>& budget_cells() const { return budget_cells_; }
   const std::vector<CellBudget>& budget() const { return budget_; }
 
@@ -112,6 +117,7 @@ class Solver {
   // shorter one)
   void start_stage(int stage, bool from_outside);
   double stage_fluxes();
+  void apply_gate();  // the gate's edges: their flux scaled, the closed part's wall load added
   double first_step(double dt_cfl, double dt_max, const SspTableau& rk, bool& to_dt_max);
   // from_outside: the state was set from outside since the last build (every cell may hold
   // material); freeze: leave out films at rest far from moving or thick material (docs/scheme.md)
@@ -227,6 +233,8 @@ class Solver {
   // explicit increments; after it, the rest
   void budget_explicit(int stage, double dt, const SspTableau& rk);
   void budget_rest(int stage, const SspTableau& rk);
+  std::vector<int> gate_edges_;
+  double gate_opening_ = 0.0;
   std::vector<int> budget_cells_;
   std::vector<CellBudget> budget_;
   std::vector<double> budget_expected_;  // per budgeted cell and component: the stage's explicit result
