@@ -29,6 +29,7 @@ find_package(Gmsh REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the stability analysis (verification/stability.cpp)
 if(GRANFV_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
@@ -60,7 +61,8 @@ add_library(granfv_core
   src/app/sweep.cpp
   src/verification/exact.cpp
   src/verification/cases.cpp
-  src/verification/consistency.cpp)
+  src/verification/consistency.cpp
+  src/verification/stability.cpp)
 target_include_directories(granfv_core PUBLIC src)
 # the sweep makes its chart with the source tree's tools/sweep_chart.py
 set_source_files_properties(src/app/sweep.cpp PROPERTIES COMPILE_DEFINITIONS GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -72,7 +74,7 @@ endif()
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
 target_include_directories(granfv_core PRIVATE ${METIS_INCLUDE_DIR})
-target_link_libraries(granfv_core PUBLIC Gmsh::Gmsh ${VTK_LIBRARIES} tomlplusplus::tomlplusplus ${METIS_LIBRARY})
+target_link_libraries(granfv_core PUBLIC Gmsh::Gmsh ${VTK_LIBRARIES} tomlplusplus::tomlplusplus ${METIS_LIBRARY} Eigen3::Eigen)
 if(GRANFV_OPENMP)
   target_link_libraries(granfv_core PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -10,6 +10,7 @@
 //                 [--cells-out CSV] [--list]
 //   granfv verify consistency [--model dry|mixture] [--size H] [--variant NAME] [--limiter L] [--csv]
 //   granfv verify release [--variant NAME] [--limiter L]
+//   granfv stability SCENE.toml --depth H [--depth H2 ...] --slope DEG
 // Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM).
 #include <CLI/CLI.hpp>
 
@@ -41,6 +42,7 @@
 #include "solver/solver.hpp"
 #include "verification/cases.hpp"
 #include "verification/consistency.hpp"
+#include "verification/stability.hpp"
 
 using namespace granfv;
 
@@ -268,6 +270,30 @@ int command_release(const std::string& variant, const std::string& limiter) {
   return 0;
 }
 
+// granfv stability: the uniform layer and the growth of its perturbations per wavelength
+int command_stability(const std::string& scene_path, const std::vector<double>& depths, double slope_degrees) {
+  const Scene sc = read_scene(scene_path);
+  if (sc.model != "mixture") throw InputError(scene_path, "[model] kind", "stability needs a mixture scene, found \"" + sc.model + "\"");
+  const MixtureModel model = sc.model_of<MixtureModel>();
+  const std::vector<double> wavelengths = {0.001, 0.005, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100};
+  for (double h : depths) {
+    const auto r =
+        verification::uniform_flow_stability(model, h, slope_degrees * M_PI / 180, wavelengths, sc.initial.solid_fraction);
+    if (!r.flow.exists) {
+      std::printf("depth %g m on %g degrees: no steady uniform flow (gravity does not meet friction and drag)\n", h,
+                  slope_degrees);
+      continue;
+    }
+    std::printf("depth %g m on %g degrees: uniform speed %.4g m/s, phi %.4f, Froude %.3g, lambda %.3f\n", h, slope_degrees,
+                r.flow.speed, r.flow.solid_fraction, r.flow.froude, r.flow.pore_pressure_ratio);
+    std::printf("  source relaxation rates [1/s]:");
+    for (double rate : r.relaxation) std::printf(" %.4g", rate);
+    std::printf("\n  wavelength_m,growth_per_s,phase_speed_m_s\n");
+    for (const auto& g : r.rates) std::printf("  %g,%.5g,%.5g\n", g.wavelength, g.growth, g.phase_speed);
+  }
+  return 0;
+}
+
 int command_verify_list() {
   std::printf("cases (default triangle size; chart sizes):\n");
   for (const auto& c : verification::cases()) {
@@ -367,6 +393,15 @@ int main(int argc, char** argv) {
   partition->add_option("-n,--parts", partition_parts, "part counts (several: one row each)")->required()->check(CLI::Range(1, 1 << 20));
   partition->add_option("--cells-out", partition_cells, "write each cell's part (CSV: cell, x, y, part) for the last count");
   mesh_options(partition);
+
+  auto* stability = app.add_subcommand("stability", "linear stability of a mixture scene's uniform flow (docs/mixture.md)");
+  std::string stability_scene;
+  std::vector<double> stability_depths;
+  double stability_slope = 0;
+  stability->add_option("scene", stability_scene, "a mixture scene (its material)")->required();
+  stability->add_option("--depth", stability_depths, "layer depths [m] (several: one block each)")
+      ->required()->check(CLI::Range(1e-6, 100.0));
+  stability->add_option("--slope", stability_slope, "the plane's inclination [degrees]")->required()->check(CLI::Range(0.0, 89.0));
 
   auto* info = app.add_subcommand("info", "counts, sizes, bed range, boundary names and the validation verdict");
   std::string info_path;
@@ -481,6 +516,7 @@ int main(int argc, char** argv) {
     }
     if (*info) return command_info(info_path);
     if (*partition) return command_partition(partition_path, partition_parts, partition_cells);
+    if (*stability) return command_stability(stability_scene, stability_depths, stability_slope);
     if (*sweep) {
       sweep_options.executable = self_executable();
       return run_sweep(sweep_options);

@@ -414,6 +414,9 @@ case("verify --size 0", ["verify", "thacker", "--size", "0"], 2, "--size")
 case("verify an unknown case", ["verify", "nosuch"], 2, "nosuch")
 case("verify consistency with an unknown model", ["verify", "consistency", "--model", "fluid"], 2, "--model")
 case("verify with an unknown limiter", ["verify", "thacker", "--limiter", "vanleer"], 2, "--limiter")
+case("stability of a dry scene", ["stability", f"{SRC}/scenes/chute_dam_dry.toml", "--depth", "0.01", "--slope", "31"], 2, "mixture")
+case("stability with a zero depth", ["stability", f"{SRC}/scenes/usgs_flume.toml", "--depth", "0", "--slope", "31"], 2, "--depth")
+case("stability without a slope", ["stability", f"{SRC}/scenes/usgs_flume.toml", "--depth", "0.01"], 2, "--slope")
 case("an unknown command", ["frobnicate"], 2, "subcommand")
 
 
