@@ -2,7 +2,8 @@
 """Numbers of chute runs at chosen times, from their VTU series: lateral extent (y range of cells
 with h above --depth), the front's largest x on the flat frame... (physical X), the volume held in
 front of the obstacle (cells within --upstream m upslope of it, by physical X), and for wet runs
-the largest lambda = p_bed / (rho g h c) just in front of the obstacle and its mean over the flow.
+the largest lambda = p_bed / (rho g h c) just in front of the obstacle, its depth-weighted mean over the
+flow and over the flow's margins (the outer 10 % of its width on either side).
 
 Usage: tools/chute_compare.py OUT/chute_dam_dry.pvd OUT/chute_dam_wet.pvd [--times 0.4 0.663 0.93]
        [--obstacle-x 0.650]   (the obstacle's upslope face, chute x)
@@ -49,7 +50,8 @@ def main():
     ap.add_argument("--half-width", type=float, default=0.10, help="|y| of the zone in front of the obstacle")
     a = ap.parse_args()
     X0 = chute_X(a.obstacle_x)
-    print(f"{'run':18s} {'t s':>6s} {'width m':>8s} {'front X m':>9s} {'held L':>7s} {'lambda max front':>16s} {'lambda mean':>11s}")
+    print(f"{'run':18s} {'t s':>6s} {'width m':>8s} {'front X m':>9s} {'held L':>7s} {'lambda max front':>16s} {'lambda mean':>11s}"
+          f" {'lambda margins':>14s}")
     for pvd in a.pvd:
         entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(pvd).getroot().iter("DataSet")]
         name = os.path.basename(pvd).replace(".pvd", "")
@@ -65,7 +67,12 @@ def main():
             lam = ""
             if "lambda" in fields:
                 L = fields["lambda"]
-                lam = f"{L[front_zone].max() if front_zone.any() else float('nan'):16.3f} {np.sum(L[wet] * h[wet] * area[wet]) / np.sum(h[wet] * area[wet]):11.3f}"
+                # the margins: the outer 10 % of the flow's width on either side (cells deeper than --depth)
+                y0, y1 = c[wet, 1].min(), c[wet, 1].max()
+                margin = wet & ((c[:, 1] < y0 + 0.1 * (y1 - y0)) | (c[:, 1] > y1 - 0.1 * (y1 - y0)))
+                weighted = lambda sel: np.sum(L[sel] * h[sel] * area[sel]) / np.sum(h[sel] * area[sel])
+                lam = (f"{L[front_zone].max() if front_zone.any() else float('nan'):16.3f} {weighted(wet):11.3f}"
+                       f" {weighted(margin):14.3f}")
             print(f"{name:18s} {tt:6.3f} {width:8.3f} {front:9.3f} {held:7.3f} {lam}")
 
 
