@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 #include <cstring>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/batch.hpp"
 #include "common/error.hpp"

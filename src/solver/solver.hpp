@@ -98,13 +98,14 @@ class Solver {
                             // (friction, drag, dilatancy), the thin-film safeguards, round-off clamps
   };
   void set_budget_cells(std::vector<int> cells);
-
-  // A gate (docs/scheme.md, "Gates"): interior edges that are walls at t = 0 and open
-  // linearly over opening_time [s] (0: open from the start). While the open share f < 1 each
-  // edge passes f times its flux, and each side feels 1 - f times a wall's.
-  void set_gate(std::vector<int> edges, double opening_time);
   const std::vector<int>& budget_cells() const { return budget_cells_; }
   const std::vector<CellBudget>& budget() const { return budget_; }
+
+  // A gate (docs/scheme.md, "Gates"): interior edges that are walls at t = 0 and open
+  // linearly over opening_time [s] (0: open from the start). At the open share f each side
+  // sees f times the edge's flux and 1 - f times a wall's (the gate's load goes into the
+  // budget's bed part).
+  void set_gate(std::vector<int> edges, double opening_time);
 
  private:
   template <class T>
