@@ -74,7 +74,7 @@ double Solver<Model>::compute_fluxes_at() {
       // a transported mass fraction Y = U[f]/U[0] goes with the mass flux at the donor side's
       // value at the edge (Larrouturou 1991 upwinding, with the reconstructed Y: second order;
       // the update pulls it toward the donor cell's where a species would run out,
-      // compute_fraction_limits). The donor's Y from its side's records (the mean of the
+      // limit_fraction). The donor's Y from its side's records (the mean of the
       // Gauss points': the midpoint's); through a wall, outflow or fixed-depth boundary the
       // ghost carries the inside cell's fraction, through an inflow or a discharge the prescribed one.
       auto side_fraction = [](const double* points) {
