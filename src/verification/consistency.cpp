@@ -1,8 +1,8 @@
 #include "verification/consistency.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <functional>
 
 #include "common/error.hpp"
 #include "mesh/gmsh_io.hpp"
@@ -45,6 +45,25 @@ constexpr double a1 = 0.059715871789770, b1 = 0.470142064105115, a2 = 0.79742698
 constexpr double w0 = 0.225, w1 = 0.132394152788506, w2 = 0.125939180544827;
 constexpr QuadPoint quadrature[7] = {{1.0 / 3, 1.0 / 3, 1.0 / 3, w0}, {a1, b1, b1, w1}, {b1, a1, b1, w1}, {b1, b1, a1, w1},
                                      {a2, b2, b2, w2},                {b2, a2, b2, w2}, {b2, b2, a2, w2}};
+
+// the point of cell c at barycentric coordinates (l0, l1, l2)
+std::array<double, 2> point_of(const Mesh& m, int c, double l0, double l1, double l2) {
+  const auto& n = m.cell_nodes[c];
+  return {l0 * m.node_x[n[0]] + l1 * m.node_x[n[1]] + l2 * m.node_x[n[2]],
+          l0 * m.node_y[n[0]] + l1 * m.node_y[n[1]] + l2 * m.node_y[n[2]]};
+}
+
+// the 7-point average over cell c of the N values f(x, y, values)
+template <int N, class F>
+void cell_average(const Mesh& m, int c, F f, double* average) {
+  for (int v = 0; v < N; ++v) average[v] = 0.0;
+  for (const auto& q : quadrature) {
+    const auto [x, y] = point_of(m, c, q.l0, q.l1, q.l2);
+    double values[N];
+    f(x, y, values);
+    for (int v = 0; v < N; ++v) average[v] += q.w * values[v];
+  }
+}
 
 template <class Model>
 ConsistencyResult check(const Model& model, const std::string& name, double size, const SchemeOptions& options) {
@@ -90,16 +109,9 @@ ConsistencyResult check(const Model& model, const std::string& name, double size
   const int n = m.n_cells;
   std::vector<double> exact(static_cast<std::size_t>(NC) * n, 0.0);
   for (int c = 0; c < n; ++c) {
-    const auto& nodes = m.cell_nodes[c];
-    double Uavg[NC] = {}, Ravg[NC] = {};
-    for (const auto& q : quadrature) {
-      const double x = q.l0 * m.node_x[nodes[0]] + q.l1 * m.node_x[nodes[1]] + q.l2 * m.node_x[nodes[2]];
-      const double y = q.l0 * m.node_y[nodes[0]] + q.l1 * m.node_y[nodes[1]] + q.l2 * m.node_y[nodes[2]];
-      double U[NC], R[NC];
-      conserved_at(x, y, U);
-      rhs_at(x, y, m.cell_bed_gradient[c], R);
-      for (int v = 0; v < NC; ++v) Uavg[v] += q.w * U[v], Ravg[v] += q.w * R[v];
-    }
+    double Uavg[NC], Ravg[NC];
+    cell_average<NC>(m, c, conserved_at, Uavg);
+    cell_average<NC>(m, c, [&](double x, double y, double* R) { rhs_at(x, y, m.cell_bed_gradient[c], R); }, Ravg);
     for (int v = 0; v < NC; ++v) {
       solver.mutable_cons(v)[c] = Uavg[v];
       exact[static_cast<std::size_t>(v) * n + c] = Ravg[v];
@@ -158,16 +170,12 @@ ReleaseResult mixture_release(double size, const SchemeOptions& options) {
     P[3] = 0.55 + 0.05 * std::tanh((x - 0.8) / 0.15);
   };
   for (int c = 0; c < m.n_cells; ++c) {
-    const auto& nodes = m.cell_nodes[c];
-    double Uavg[4] = {};
-    for (const auto& q : quadrature) {
-      const double x = q.l0 * m.node_x[nodes[0]] + q.l1 * m.node_x[nodes[1]] + q.l2 * m.node_x[nodes[2]];
-      const double y = q.l0 * m.node_y[nodes[0]] + q.l1 * m.node_y[nodes[1]] + q.l2 * m.node_y[nodes[2]];
-      double P[4], U[4];
+    double Uavg[4];
+    cell_average<4>(m, c, [&](double x, double y, double* U) {
+      double P[4];
       primitives(x, y, P);
       model.conserved(P, U);
-      for (int v = 0; v < 4; ++v) Uavg[v] += q.w * U[v];
-    }
+    }, Uavg);
     for (int v = 0; v < 4; ++v) solver.mutable_cons(v)[c] = Uavg[v];
   }
   constexpr double end = 0.4;
@@ -184,13 +192,10 @@ ReleaseResult mixture_release(double size, const SchemeOptions& options) {
   // triangle's split into 8 x 8), so cells larger than a bin are binned right too
   constexpr int split = 8;
   for (int c = 0; c < m.n_cells; ++c) {
-    const auto& nodes = m.cell_nodes[c];
     const double h = solver.depth(c) * m.area[c] / (bin * bin * split * split);
     const double ms = solver.cons(MixtureModel::MS)[c] * m.area[c] / (bin * bin * split * split);
     auto add = [&](double l1, double l2) {
-      const double l0 = 1 - l1 - l2;
-      const double x = l0 * m.node_x[nodes[0]] + l1 * m.node_x[nodes[1]] + l2 * m.node_x[nodes[2]];
-      const double y = l0 * m.node_y[nodes[0]] + l1 * m.node_y[nodes[1]] + l2 * m.node_y[nodes[2]];
+      const auto [x, y] = point_of(m, c, 1 - l1 - l2, l1, l2);
       const int i = std::clamp(static_cast<int>(x / bin), 0, nx - 1);
       const int j = std::clamp(static_cast<int>((y + half_width) / bin), 0, ny - 1);
       r.depth[static_cast<std::size_t>(i) * ny + j] += h;
