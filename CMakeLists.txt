@@ -15,6 +15,7 @@ add_compile_options(-fno-math-errno)
 add_compile_options(-Wno-psabi)
 
 option(GRANFV_OPENMP "Build with OpenMP" ON)
+option(GRANFV_MPI "Build with MPI: distributed runs under mpirun (docs/distributed.md)" ON)
 option(GRANFV_TESTS "Build the GoogleTest suite" ON)
 option(GRANFV_NATIVE "Tune for this machine's CPU (-march=native)" ON)
 option(GRANFV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -32,6 +33,9 @@ find_package(CLI11 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the stability analysis (verification/stability.cpp)
 if(GRANFV_OPENMP)
   find_package(OpenMP REQUIRED)
+endif()
+if(GRANFV_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
 add_library(granfv_core
@@ -51,6 +55,8 @@ add_library(granfv_core
   src/solver/fluxes.cpp
   src/solver/update.cpp
   src/solver/budget.cpp
+  src/solver/decomposition.cpp
+  src/parallel/ranks.cpp
   src/io/scene.cpp
   src/io/scene_overrides.cpp
   src/io/vtu.cpp
@@ -77,6 +83,10 @@ target_include_directories(granfv_core PRIVATE ${METIS_INCLUDE_DIR})
 target_link_libraries(granfv_core PUBLIC Gmsh::Gmsh ${VTK_LIBRARIES} tomlplusplus::tomlplusplus ${METIS_LIBRARY} Eigen3::Eigen)
 if(GRANFV_OPENMP)
   target_link_libraries(granfv_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+if(GRANFV_MPI)
+  target_link_libraries(granfv_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(granfv_core PUBLIC GRANFV_MPI)
 endif()
 
 add_executable(granfv src/app/main.cpp)

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GoogleTest)
-add_executable(granfv_unit unit/test_stability.cpp unit/test_chute.cpp unit/test_mesh.cpp unit/test_model.cpp unit/test_model_properties.cpp unit/test_scene.cpp unit/test_mixture.cpp unit/test_obstacles.cpp unit/test_exact.cpp unit/test_loads.cpp unit/test_basal_laws.cpp unit/test_partition.cpp)
+add_executable(granfv_unit unit/test_stability.cpp unit/test_chute.cpp unit/test_mesh.cpp unit/test_model.cpp unit/test_model_properties.cpp unit/test_scene.cpp unit/test_mixture.cpp unit/test_obstacles.cpp unit/test_exact.cpp unit/test_loads.cpp unit/test_basal_laws.cpp unit/test_partition.cpp unit/test_decomposition.cpp)
 target_link_libraries(granfv_unit PRIVATE granfv_core GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(granfv_unit PRIVATE GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(granfv_unit PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
@@ -21,6 +21,11 @@ add_test(NAME hazard_maps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hazard_ma
 set_tests_properties(hazard_maps PROPERTIES LABELS unit)
 add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
 set_tests_properties(sweep PROPERTIES LABELS unit)
+# Distributed runs: the serial bits on 1-4 ranks, restart across rank counts, failure, SIGTERM
+if(GRANFV_MPI)
+  add_test(NAME mpi_identity COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.sh $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(mpi_identity PROPERTIES LABELS unit)
+endif()
 add_test(NAME bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_corpus.sh $<TARGET_FILE:granfv>)
 set_tests_properties(bad_inputs PROPERTIES LABELS unit)
 

@@ -88,6 +88,11 @@ class ObstacleLoads {
   }
 
   bool empty() const { return obstacles_.empty(); }
+  // No loads (a distributed run: docs/distributed.md, what is not built)
+  void disable() {
+    obstacles_.clear();
+    s_.set_budget_cells({});
+  }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   std::string names() const {
     std::string all;

@@ -37,6 +37,7 @@
 #include "mesh/mesh_process.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/partition.hpp"
+#include "parallel/ranks.hpp"
 #include "common/files.hpp"
 #include "models/registry.hpp"
 #include "solver/solver.hpp"
@@ -345,7 +346,18 @@ void set_parameters(GeoParameters& params, const std::vector<std::string>& words
 
 }  // namespace
 
+int run_command(int argc, char** argv);
+
 int main(int argc, char** argv) {
+  // `granfv run` under mpirun: one rank of a distributed run (docs/distributed.md); the root
+  // alone prints. Every other command (and the mesh worker a run starts) stays one process.
+  if (argc > 1 && std::string(argv[1]) == "run") Ranks::start(argc, argv);
+  const int code = run_command(argc, argv);
+  Ranks::stop();
+  return code;
+}
+
+int run_command(int argc, char** argv) {
   // gmsh's single-dash long option, as users know it from gmsh itself
   std::vector<std::string> args(argv, argv + argc);
   for (auto& a : args)
@@ -546,6 +558,7 @@ int main(int argc, char** argv) {
       opt.quiet = quiet;
       opt.restart = restart;
       const RunSummary s = run_scene(scene, opt);
+      if (!Ranks::root()) return s.interrupted ? 130 : 0;
       if (s.interrupted) {
         std::printf("%s: interrupted at step %ld; state in %s_interrupted.vtu, continue with --restart %s\n",
                     scene.name.c_str(), s.steps, (std::filesystem::path(s.pvd).replace_extension("")).c_str(),
@@ -572,14 +585,14 @@ int main(int argc, char** argv) {
                                             (std::filesystem::path(s.pvd).replace_extension("")).c_str(), s.obstacles.c_str());
       return 0;
     }
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "granfv: error: %s\n", e.what());
+  } catch (const InputError& e) {  // these three: every rank of a distributed run has the same; the root tells
+    if (Ranks::root()) std::fprintf(stderr, "granfv: error: %s\n", e.what());
     return 2;
   } catch (const RunFailure& e) {
-    std::fprintf(stderr, "granfv: run failed: %s\n", e.what());
+    if (Ranks::root()) std::fprintf(stderr, "granfv: run failed: %s\n", e.what());
     return 3;
   } catch (const Interrupted& e) {
-    std::fprintf(stderr, "granfv: %s\n", e.what());
+    if (Ranks::root()) std::fprintf(stderr, "granfv: %s\n", e.what());
     return 130;
   } catch (const std::bad_alloc&) {  // before the run writes (a run's own failures are RunFailure)
     std::fprintf(stderr, "granfv: error: out of memory while reading the input (a mesh or checkpoint too large?)\n");

@@ -89,6 +89,16 @@ class FieldRecorder {
   const std::vector<double>& h_max() const { return h_max_; }
   const std::vector<double>& speed_max() const { return speed_max_; }
   const std::vector<double>& maps() const { return maps_; }
+  // cell c's peaks from its owner (a distributed run's gather): h_max, speed_max, the maps
+  static constexpr int n_peaks = 2 + n_maps;
+  void peaks(int c, double* out) const {
+    out[0] = h_max_[c], out[1] = speed_max_[c];
+    for (int k = 0; k < n_maps; ++k) out[2 + k] = maps_[k * h_max_.size() + c];
+  }
+  void set_peaks(int c, const double* in) {
+    h_max_[c] = in[0], speed_max_[c] = in[1];
+    for (int k = 0; k < n_maps; ++k) maps_[k * h_max_.size() + c] = in[2 + k];
+  }
   void restore(std::vector<double> h_max, std::vector<double> speed_max, std::vector<double> maps) {
     h_max_ = std::move(h_max);
     speed_max_ = std::move(speed_max);

@@ -1,5 +1,6 @@
 #include "app/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include "models/registry.hpp"
 #include "app/loads.hpp"
 #include "app/run_parts.hpp"
+#include "parallel/ranks.hpp"
 
 namespace granfv {
 
@@ -34,7 +36,17 @@ class Run {
   Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model, std::vector<BoundaryCondition> bcs)
       : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), solver_(mesh, chute_, model, sc.numerics, std::move(bcs)),
         loads_(solver_, chute_), recorder_(solver_, chute_, sc), vtu_(mesh, chute_, sc.physical_frame), schedule_(output_schedule(sc)),
-        hash_(scene_hash(sc, mesh)) {}
+        hash_(scene_hash(sc, mesh)) {
+    if (dist_) {  // a distributed run (docs/distributed.md): this rank's part of the mesh
+      decomposition_ = decompose(mesh, Ranks::size(), Ranks::rank(), tableau_of(sc.numerics.time_integrator).stages);
+      exchange_ = Ranks::exchange(decomposition_);
+      solver_.set_decomposition(decomposition_, *exchange_);
+      if (root_) {
+        owned_by_.resize(Ranks::size());
+        for (int c = 0; c < mesh.n_cells; ++c) owned_by_[decomposition_.owner_of_cell(c)].push_back(c);
+      }
+    }
+  }
 
   RunSummary execute() {
     const auto wall_start = std::chrono::steady_clock::now();
@@ -49,6 +61,10 @@ class Run {
       throw InputError(sc_.file, "[model] bulk_density",
                        "missing: the mesh " + sc_.mesh_file + " has obstacles (" + loads_.names() +
                            ") whose loads in newtons need the flow's bulk density (expected kg/m^3, e.g. 639 for Vestolen)");
+    if (dist_ && !loads_.empty()) {
+      loads_.disable();
+      if (root_ && !opt_.quiet) std::printf("note: a distributed run writes no obstacle loads (docs/distributed.md)\n");
+    }
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
     base_ = (std::filesystem::path(dir_) / sc_.name).string();
     Checkpoint restart;
@@ -58,31 +74,11 @@ class Run {
       check_restart(restart);
     }
     check_output_targets();
-    if (stop_requested() != 0) throw Interrupted("interrupted before the run started; nothing written");
-    // all input valid: now, and only now, write
-    std::error_code made;
-    std::filesystem::create_directories(dir_, made);
-    if (made || !std::filesystem::is_directory(dir_))
-      throw InputError(dir_, "", "cannot create the output directory" + (made ? " (" + made.message() + ")" : std::string()));
-    lock_ = OutputLock(dir_, sc_.name);
-    // temporaries (*.part) that a killed run of this scene left: exactly this scene's names
-    for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
-      const std::string f = entry.path().filename().string();
-      if (f.size() > 5 && f.ends_with(".part") && is_output_name(f.substr(0, f.size() - 5)) && !entry.is_directory())
-        std::filesystem::remove(entry.path());
-    }
-    pvd_ = std::make_unique<PvdWriter>(base_ + ".pvd");
-    if (resumed) {  // rows a killed run wrote after its checkpoint go: each row once
-      keep_rows_until(base_ + "_diagnostics.csv", restart.time);
-      if (!sc_.probes.empty()) keep_rows_until(base_ + "_probes.csv", restart.time);
-      if (!loads_.empty()) {
-        keep_rows_until(base_ + "_loads.csv", restart.time);
-        loads_.restore(base_ + "_loads.csv");
-      }
-    }
-    open_series(resumed);
+    if (Ranks::max(stop_requested()) != 0) throw Interrupted("interrupted before the run started; nothing written");
+    // all input valid: now, and only now, write (the root alone, in a distributed run)
+    on_root([&] { prepare_output(resumed, restart.time); });
     sum_.mass_initial = mass0;
-    sum_.pvd = pvd_->path();
+    sum_.pvd = base_ + ".pvd";
     sum_.diagnostics = base_ + "_diagnostics.csv";
     std::size_t next = 0;
     if (resumed) {
@@ -92,32 +88,38 @@ class Run {
       solver_.cell_steps = restart.cell_steps;
       solver_.boundary_outflow = restart.boundary_outflow;
       recorder_.restore(restart.h_max, restart.speed_max, restart.maps);
-      pvd_->restore(restart.pvd);
+      if (pvd_) pvd_->restore(restart.pvd);
       sum_.outputs_written = static_cast<int>(restart.outputs_written);
       // the first output time after the checkpoint's (the schedule may extend past the old end)
       while (next < schedule_.size() && schedule_[next] <= restart.time + 1e-12 * std::max(1.0, sc_.end_time)) ++next;
     } else {
       full_stats();
-      write_diagnostics(0.0);
+      gather_probes();
+      on_root([&] { write_diagnostics(0.0); });
       recorder_.track(0.0);
       write_output();
       next = 1;
     }
-    Progress progress(opt_.quiet, sc_.end_time);
+    Progress progress(opt_.quiet || !root_, sc_.end_time);
     progress.start(solver_.time, solver_.steps);
     const long steps_at_start = solver_.steps;
     const long active_at_start = solver_.active_cell_steps;
     std::string failure;
     try {
       while (next < schedule_.size()) {
-        if (stop_requested() != 0 || (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
+        // a stop on any rank stops every rank at the same step
+        if (Ranks::max(stop_requested()) != 0 ||
+            (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
           sum_.interrupted = true;
-          vtu_.write(base_ + "_interrupted.vtu", recorder_.fields());
+          gather();
+          on_root([&] { vtu_.write(base_ + "_interrupted.vtu", recorder_.fields()); });
           write_checkpoint_file(next);
           break;
         }
         if (solver_.steps >= sc_.max_steps)
           throw RunFailure("reached max_steps = " + std::to_string(sc_.max_steps) + " at t = " + std::to_string(solver_.time) + " s");
+        if (untrimmed_) trim();
+        gathered_ = false;
         const double dt = solver_.step(schedule_[next] - solver_.time);
         auto t0 = std::chrono::steady_clock::now();
         check_step(dt, schedule_[next]);
@@ -131,7 +133,8 @@ class Run {
         }
         auto t2 = std::chrono::steady_clock::now();
         if (!loads_.empty()) loads_.record(dt, solver_.time);
-        write_diagnostics(dt);
+        gather_probes();
+        on_root([&] { write_diagnostics(dt); });
         auto t3 = std::chrono::steady_clock::now();
         sum_.check_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
         sum_.output_seconds += std::chrono::duration<double>(t2 - t1).count();
@@ -147,6 +150,8 @@ class Run {
       // the last good state, each file on its own: a full disk may refuse them too. After a
       // failed write the previous checkpoint stays: it and the outputs it lists are complete.
       std::string lost;
+      gather();
+      if (!root_) throw RunFailure(failure);  // the root writes and tells
       try {
         vtu_.write(base_ + "_last_good.vtu", recorder_.fields());
       } catch (const std::exception& e) {
@@ -156,7 +161,8 @@ class Run {
         lost += "; the last complete checkpoint is kept";
       } else {
         try {
-          write_checkpoint_file(next);
+          sum_.checkpoint = base_ + ".ckpt";
+          store_checkpoint(next);
         } catch (const std::exception& e) {
           lost += "; no new checkpoint (" + std::string(e.what()) + "), the previous one is kept";
         }
@@ -164,11 +170,16 @@ class Run {
       throw RunFailure(failure + lost);
     }
     progress.finish();
-    if (!sum_.interrupted) write_run_end();
+    gather();
+    if (!sum_.interrupted) on_root([&] { write_run_end(); });
     sum_.steps = solver_.steps;
     sum_.cell_steps = solver_.steps - steps_at_start > 0 ? (solver_.steps - steps_at_start) * mesh_.n_cells : 0;
     sum_.active_cell_steps = solver_.active_cell_steps - active_at_start;
     sum_.solver_seconds = solver_.times.total();
+    if (dist_) {  // every rank's computed cells (ghosts counted where two compute them); the slowest's time
+      sum_.active_cell_steps = Ranks::sum(sum_.active_cell_steps);
+      sum_.solver_seconds = Ranks::max(sum_.solver_seconds);
+    }
     sum_.phases = solver_.times;
     sum_.mass_final = total_mass(solver_);
     sum_.mass_outflow = solver_.boundary_outflow;
@@ -178,6 +189,97 @@ class Run {
   }
 
  private:
+  // The output directory, its lock, the .pvd and the series files (the root's, distributed).
+  void prepare_output(bool resumed, double restart_time) {
+    std::error_code made;
+    std::filesystem::create_directories(dir_, made);
+    if (made || !std::filesystem::is_directory(dir_))
+      throw InputError(dir_, "", "cannot create the output directory" + (made ? " (" + made.message() + ")" : std::string()));
+    lock_ = OutputLock(dir_, sc_.name);
+    // temporaries (*.part) that a killed run of this scene left: exactly this scene's names
+    for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+      const std::string f = entry.path().filename().string();
+      if (f.size() > 5 && f.ends_with(".part") && is_output_name(f.substr(0, f.size() - 5)) && !entry.is_directory())
+        std::filesystem::remove(entry.path());
+    }
+    pvd_ = std::make_unique<PvdWriter>(base_ + ".pvd");
+    if (resumed) {  // rows a killed run wrote after its checkpoint go: each row once
+      keep_rows_until(base_ + "_diagnostics.csv", restart_time);
+      if (!sc_.probes.empty()) keep_rows_until(base_ + "_probes.csv", restart_time);
+      if (!loads_.empty()) {
+        keep_rows_until(base_ + "_loads.csv", restart_time);
+        loads_.restore(base_ + "_loads.csv");
+      }
+    }
+    open_series(resumed);
+  }
+
+  // f on the root only (it writes the files); what it throws, every rank throws, so that no
+  // rank waits for another. Serial: f.
+  template <class F>
+  void on_root(F&& f) {
+    if (!dist_) return f();
+    int kind = 0;  // 1 InputError, 2 RunFailure, 3 any other
+    std::string what;
+    if (root_) {
+      try {
+        f();
+      } catch (const InputError& e) {
+        kind = 1, what = e.what();
+      } catch (const RunFailure& e) {
+        kind = 2, what = e.what();
+      } catch (const std::exception& e) {
+        kind = 3, what = e.what();
+      }
+    }
+    what = Ranks::broadcast(std::to_string(kind) + what, 0);
+    if (what[0] == '1') throw InputError(what.substr(1));
+    if (what[0] == '2') throw RunFailure(what.substr(1));
+    if (what[0] == '3') throw std::runtime_error(what.substr(1));
+  }
+
+  // Distributed: the root's copy of every cell's state and peaks from their owners (before it
+  // writes them); the other ranks send theirs. Serial: nothing.
+  void gather() {
+    if (!dist_ || gathered_) return;
+    gathered_ = true;
+    constexpr int NC = Model::n_cons, NK = FieldRecorder<Model>::n_peaks;
+    const int n = mesh_.n_cells;
+    std::vector<double> mine;
+    if (!root_) {
+      mine.reserve(decomposition_.owned_cells.size() * (NC + NK));
+      for (const int c : decomposition_.owned_cells) {
+        for (int v = 0; v < NC; ++v) mine.push_back(solver_.cons(v)[c]);
+        double peaks[NK];
+        recorder_.peaks(c, peaks);
+        mine.insert(mine.end(), peaks, peaks + NK);
+      }
+    }
+    const auto all = Ranks::gather(mine);
+    if (!root_) return;
+    for (std::size_t r = 1; r < all.size(); ++r) {
+      const double* in = all[r].data();
+      for (const int c : owned_by_[r]) {
+        for (int v = 0; v < NC; ++v) solver_.mutable_cons(v)[c] = in[v];
+        recorder_.set_peaks(c, in + NC);
+        in += NC + NK;
+      }
+    }
+    (void)n;
+    untrimmed_ = true;
+  }
+  // Distributed: the cells out of this rank's region emptied (never read for an owned cell; so
+  // they hold no material for the active set to look at).
+  void trim() {
+    untrimmed_ = false;
+    if (!dist_) return;
+    for (int v = 0; v < Model::n_cons; ++v) {
+      double* U = solver_.mutable_cons(v);
+      for (int c = 0; c < mesh_.n_cells; ++c)
+        if (!decomposition_.region[c]) U[c] = 0.0;
+    }
+  }
+
   // A checkpoint must be this scene's, hold finite values, lie before the end and list outputs
   // of this scene that are in the output directory.
   void check_restart(const Checkpoint& ck) const {
@@ -286,7 +388,16 @@ class Run {
     }
     // over the solver's blocks that may hold material (frozen films too, which the step left
     // out), block by block, summed in block order: the same bits for any thread count
-    const std::vector<int>& blocks = solver_.material_blocks();
+    // (distributed: this rank's own blocks, whole blocks, so that each block's sums are the
+    // serial run's; then the blocks' sums in block order on the root)
+    const std::vector<int>* material = &solver_.material_blocks();
+    if (dist_) {
+      owned_blocks_.clear();
+      for (const int b : *material)
+        if (decomposition_.block_owner[b] == Ranks::rank()) owned_blocks_.push_back(b);
+      material = &owned_blocks_;
+    }
+    const std::vector<int>& blocks = *material;
     const int nb = static_cast<int>(blocks.size()), n = mesh_.n_cells;
     constexpr int block_cells = Solver<Model>::block_cells;
     block_stats_.assign(nb, Stats{});
@@ -303,6 +414,7 @@ class Run {
       }
       block_stats_[k] = st;
     }
+    if (dist_) first_too_fast = static_cast<int>(Ranks::min(static_cast<long>(first_too_fast)));
     if (first_too_fast < n) {
       const int c = first_too_fast;
       double P[Model::n_prim];
@@ -312,8 +424,9 @@ class Run {
       s << "step " << solver_.steps + 1 << " at t = " << solver_.time << " s: cell " << c << " at (x, y) = ("
         << mesh_.centroid_x[c] << ", " << mesh_.centroid_y[c] << ") reached the speed " << speed_of(P) << " m/s (h = " << P[0]
         << " m) above numerics.max_speed = " << sc_.numerics.max_speed << " m/s; state restored to the last good step";
-      throw RunFailure(s.str());
+      throw RunFailure(dist_ ? Ranks::broadcast(s.str(), decomposition_.owner_of_cell(c)) : s.str());
     }
+    if (dist_) gather_block_stats();
     step_stats_ = Stats{};
     for (const Stats& st : block_stats_) {
       step_stats_.mass += st.mass;
@@ -325,12 +438,36 @@ class Run {
     // the running peaks once the step has passed its checks: where the step changed the state
     const std::vector<int>& cells = solver_.active_cell_list();
     const int na = static_cast<int>(cells.size());
-#pragma omp parallel for schedule(static)
+    const unsigned char* owned = dist_ ? decomposition_.owned.data() : nullptr;  // distributed: the owner tracks
+    long owned_active = 0;
+#pragma omp parallel for schedule(static) reduction(+ : owned_active)
     for (int k = 0; k < na; ++k) {
+      if (owned && !owned[cells[k]]) continue;
+      ++owned_active;
       double P[Model::n_prim];
       solver_.primitive(cells[k], P);
       recorder_.track(cells[k], P, solver_.time);
     }
+    if (dist_) active_total_ = Ranks::sum(owned_active);
+  }
+
+  // Distributed: every rank's block sums on the root, in block order (the serial run's order:
+  // blocks that another rank's serial list has and this one's lacks add zeros).
+  void gather_block_stats() {
+    std::vector<double> mine;
+    for (std::size_t k = 0; k < owned_blocks_.size(); ++k) {
+      const Stats& st = block_stats_[k];
+      mine.insert(mine.end(), {static_cast<double>(owned_blocks_[k]), st.mass, st.solid, st.ke, st.vmax, st.front});
+    }
+    const auto all = Ranks::gather(mine);
+    block_stats_.clear();
+    if (!root_) return;
+    std::vector<std::pair<int, Stats>> merged;
+    for (const auto& from : all)
+      for (std::size_t i = 0; i < from.size(); i += 6)
+        merged.push_back({static_cast<int>(from[i]), Stats{from[i + 1], from[i + 2], from[i + 3], from[i + 4], from[i + 5]}});
+    std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [block, st] : merged) block_stats_.push_back(st);
   }
 
   struct Stats {
@@ -357,14 +494,17 @@ class Run {
 
   void write_output() {
     if (!sc_.write_fields) return;
-    writing_ = true;  // stays true when a write throws
-    char name[64];
-    std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
-    const std::string file = sc_.name + name;
-    vtu_.write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
-    pvd_->add(solver_.time, file);
+    gather();
+    on_root([&] {
+      writing_ = true;  // stays true when a write throws
+      char name[64];
+      std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
+      const std::string file = sc_.name + name;
+      vtu_.write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
+      pvd_->add(solver_.time, file);
+      writing_ = false;
+    });
     ++sum_.outputs_written;
-    writing_ = false;
   }
 
   // At the end: the hazard maps (docs/engineering.md) and the obstacles' summary.
@@ -414,7 +554,14 @@ class Run {
     return head.str() + "\n" + row.str() + "\n";
   }
 
+  // The checkpoint of the state after `next` outputs: every rank's cells (collective).
   void write_checkpoint_file(std::size_t next) {
+    gather();
+    sum_.checkpoint = base_ + ".ckpt";
+    on_root([&] { store_checkpoint(next); });
+  }
+  // The root's part: the file.
+  void store_checkpoint(std::size_t next) {
     Checkpoint& ck = checkpoint_;  // kept: its arrays are refilled, not allocated, each time
     ck.scene_hash = hash_;
     ck.n_cells = mesh_.n_cells;
@@ -436,10 +583,48 @@ class Run {
     writing_ = false;
   }
 
+  // A probe's h, u, v and the model's outputs: the solver's, or in a distributed run the ones
+  // its cell's owner sent (gather_probes).
+  static constexpr int probe_width = 3 + Model::n_outputs;
+  void probe_values(std::size_t k, double* out) const {
+    if (dist_) {
+      std::copy_n(&probe_gathered_[k * probe_width], probe_width, out);
+      return;
+    }
+    const int c = probe_cells_[k];
+    double P[Model::n_prim];
+    solver_.primitive(c, P);
+    out[0] = P[0], out[1] = P[1], out[2] = P[2];
+    if constexpr (Model::n_outputs > 0) solver_.model().outputs(P, solver_.slope(c), out + 3);
+  }
+  void gather_probes() {
+    if (!dist_ || probe_cells_.empty()) return;
+    std::vector<double> mine;
+    for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
+      const int c = probe_cells_[k];
+      if (!decomposition_.owned[c]) continue;
+      double P[Model::n_prim];
+      solver_.primitive(c, P);
+      mine.push_back(static_cast<double>(k));
+      mine.insert(mine.end(), {P[0], P[1], P[2]});
+      if constexpr (Model::n_outputs > 0) {
+        double o[Model::n_outputs];
+        solver_.model().outputs(P, solver_.slope(c), o);
+        mine.insert(mine.end(), o, o + Model::n_outputs);
+      }
+    }
+    const auto all = Ranks::gather(mine);
+    if (!root_) return;
+    probe_gathered_.assign(probe_cells_.size() * probe_width, 0.0);
+    for (const auto& from : all)
+      for (std::size_t i = 0; i < from.size(); i += 1 + probe_width)
+        std::copy_n(&from[i + 1], probe_width, &probe_gathered_[static_cast<std::size_t>(from[i]) * probe_width]);
+  }
+
   void write_diagnostics(double dt) {
     writing_ = true;
     const Stats st = step_stats_;
-    const long active = solver_.active_cells();
+    const long active = dist_ ? active_total_ : solver_.active_cells();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start_).count();
     std::ostringstream line;
     line.precision(12);
@@ -451,15 +636,11 @@ class Run {
       std::ostringstream p;
       p.precision(10);
       p << solver_.time;
-      for (int c : probe_cells_) {
-        double P[Model::n_prim];
-        solver_.primitive(c, P);
-        p << "," << P[0] << "," << P[1] << "," << P[2];
-        if constexpr (Model::n_outputs > 0) {
-          double o[Model::n_outputs];
-          solver_.model().outputs(P, solver_.slope(c), o);
-          for (double x : o) p << "," << x;
-        }
+      for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
+        double values[probe_width];
+        probe_values(k, values);
+        p << "," << values[0] << "," << values[1] << "," << values[2];
+        for (int j = 0; j < Model::n_outputs; ++j) p << "," << values[3 + j];
       }
       p << "\n";
       probes_.write(p.str());
@@ -487,6 +668,16 @@ class Run {
   std::chrono::steady_clock::time_point clock_start_;
   RunSummary sum_;
   Stats step_stats_;
+  // a distributed run (docs/distributed.md)
+  const bool root_ = Ranks::root(), dist_ = Ranks::distributed();
+  Decomposition decomposition_;
+  std::unique_ptr<RankExchange> exchange_;
+  std::vector<std::vector<int>> owned_by_;  // the root's: each rank's owned cells, ascending
+  bool gathered_ = true;                    // the root holds every cell's current state (gather)
+  bool untrimmed_ = true;                   // this rank holds cells out of its region (trim)
+  long active_total_ = 0;                   // the step's active cells over the ranks
+  std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
+  std::vector<int> owned_blocks_;
 };
 
 }  // namespace
@@ -495,6 +686,8 @@ RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
 #ifdef _OPENMP
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 #endif
+  // every rank reads (or meshes) the same mesh: gmsh's meshing is deterministic, and the scene's
+  // hash, which includes the mesh, is checked against a checkpoint's on every rank
   const Mesh mesh = load_scene_mesh(sc);
   std::vector<BoundaryCondition> bcs = boundary_conditions(sc, mesh);
   RunSummary summary;

@@ -1,6 +1,7 @@
 #include "solver/active_set.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <numeric>
 
 namespace granfv {
@@ -52,6 +53,12 @@ ActiveSet::ActiveSet(const Mesh& mesh, int rings, std::vector<int> sources)
   block_count_.assign(2 * static_cast<std::size_t>(n_blocks_) + 2, 0);
 }
 
+void ActiveSet::watch_blocks(std::vector<int> blocks) {
+  std::sort(blocks.begin(), blocks.end());
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  watched_ = std::move(blocks);
+}
+
 void ActiveSet::activate_all() {
   if (static_cast<int>(cells_.size()) == n_ && static_cast<int>(edges_.size()) == n_edges_) return;
   candidates_.resize(n_blocks_);
@@ -74,8 +81,10 @@ void ActiveSet::find_candidates(const double* mass, bool from_outside) {
   scan_.clear();
   if (from_outside)
     for (int b = 0; b < n_blocks_; ++b) scan_.push_back(b);
-  else
+  else if (watched_.empty())
     scan_ = candidates_;
+  else
+    std::set_union(candidates_.begin(), candidates_.end(), watched_.begin(), watched_.end(), std::back_inserter(scan_));
   const int ns = static_cast<int>(scan_.size());
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < ns; ++k) {
@@ -144,14 +153,21 @@ void ActiveSet::grow(const double* mass, bool freezing, const std::vector<double
       const auto [first, last] = cells_of(candidates_[k]);
       for (int c = first; c < last; ++c) {
         const bool material = mass[c] > 0.0;
-        other[c] = inner[c] & material;
+        other[c] = inner[c] & material & (!seedable_ || seedable_[c]);
         if (material && !inner[c]) bound = std::min(bound, film_dt_bound[c]);
       }
     }
     frozen_dt_bound_ = bound;
     std::swap(inner, other);
+  } else if (seedable_) {
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < nc; ++k) {
+      const auto [first, last] = cells_of(candidates_[k]);
+      for (int c = first; c < last; ++c) inner[c] &= seedable_[c];
+    }
   }
-  for (int c : sources_) inner[c] = 1;
+  for (int c : sources_)
+    if (!seedable_ || seedable_[c]) inner[c] = 1;
   // the rings around the seeds; the edges from the ring inside the last
   for (int r = 1; r <= rings_; ++r) {
     unsigned char* next = r == rings_ ? cell_mark_.data() : other;

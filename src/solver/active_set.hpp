@@ -47,6 +47,12 @@ class ActiveSet {
   // ones not marked now are leaving the set.
   void make_lists();
 
+  // A distributed run's rank (solver/decomposition.hpp): seeds only where mask is 1 (the cells
+  // its owned cells depend on), and the blocks given scanned for material at every build (the
+  // received cells': their material comes from outside). Both per cell / block, kept by pointer.
+  void restrict_seeds(const std::vector<unsigned char>& mask) { seedable_ = mask.data(); }
+  void watch_blocks(std::vector<int> blocks);
+
   const std::vector<int>& cells() const { return cells_; }
   const std::vector<int>& edges() const { return edges_; }
   bool cell_in(int c) const { return cell_mark_[c] != 0; }
@@ -74,6 +80,8 @@ class ActiveSet {
   std::vector<unsigned char> block_material_, block_candidate_;
   std::vector<int> block_count_;        // the build's per-candidate counts of cells and edges, summed
   double frozen_dt_bound_ = INFINITY;
+  const unsigned char* seedable_ = nullptr;  // null: everywhere
+  std::vector<int> watched_;                 // ascending
 };
 
 }  // namespace granfv

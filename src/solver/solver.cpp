@@ -281,13 +281,19 @@ void Solver<Model>::compute_primitives(const double* U) {
 }
 
 template <FlowModel Model>
-void Solver<Model>::fail(int c, const std::string& what) {
+std::string Solver<Model>::failure_message(int c, const std::string& what) const {
   std::ostringstream s;
   s << "step " << steps + 1 << " at t = " << time << " s: cell " << c << " at (x, y) = (" << mesh_.centroid_x[c] << ", "
     << mesh_.centroid_y[c] << "): " << what << "; state restored to the last good step";
+  return s.str();
+}
+
+template <FlowModel Model>
+void Solver<Model>::fail(int c, const std::string& what) {
+  const std::string message = failure_message(c, what);
   U_ = U0_;
   primitives_current_ = false;
-  throw RunFailure(s.str());
+  throw RunFailure(message);
 }
 
 template <FlowModel Model>
@@ -371,11 +377,18 @@ void Solver<Model>::apply_gate() {
 
 template <FlowModel Model>
 double Solver<Model>::first_step(double dt_cfl, double dt_max, const SspTableau& rk, bool& to_dt_max) {
-  if (std::min(dt_cfl, dt_max / rk.length) > active_.frozen_dt_bound()) {
+  double frozen_bound = active_.frozen_dt_bound();
+  if (exchange_) {  // the step and the frozen films' bound over every rank's edges
+    double both[2] = {dt_cfl, frozen_bound};
+    exchange_->min(both, 2);
+    dt_cfl = both[0], frozen_bound = both[1];
+  }
+  if (std::min(dt_cfl, dt_max / rk.length) > frozen_bound) {
     // an edge of a frozen film left out might have set a shorter step (a flow almost at rest):
     // the first stage again with every film in
     { PhaseClock clock(times.seconds[0]); build_active_set(U_.data(), false, false); }
     dt_cfl = stage_fluxes();
+    if (exchange_) exchange_->min(&dt_cfl, 1);
   }
   last_active_ = static_cast<long>(active_.cells().size());
   active_cell_steps += last_active_;
@@ -400,15 +413,25 @@ double Solver<Model>::step(double dt_max) {
   bool to_dt_max = false;   // the step ends at dt_max exactly (an output time)
   for (int stage = 0; stage < rk.stages; ++stage) {
     stage_time_ = time + rk.stage_time[stage] * dt;  // what boundary data see
+    if (exchange_) receive_halo(stage);
     start_stage(stage, from_outside);
     const double dt_cfl = stage_fluxes();
     if (stage == 0) dt = first_step(dt_cfl, dt_max, rk, to_dt_max);
     PhaseClock clock(times.seconds[3]);
     if (options_.draining) compute_drain_factors(U_.data(), dt);  // and the fraction's limits
     else if constexpr (has_fraction) compute_fraction_limits(U_.data(), dt);
-    outflow += rk.increment_weight[stage] * stage_outflow(dt);
+    outflow += rk.increment_weight[stage] * (exchange_ ? stage_outflow_distributed(dt) : stage_outflow(dt));
     if (!budget_cells_.empty()) budget_explicit(stage, dt, rk);
     source += rk.implicit_weight[stage] * update(U_.data(), U0_.data(), rk.start_weight[stage], dt, U_.data());
+    if (exchange_) {  // a failure on any rank ends the step on every rank
+      const std::string failure = exchange_->first_failure(bad_cell_, bad_message_);
+      bad_cell_ = -1;
+      if (!failure.empty()) {
+        U_ = U0_;
+        primitives_current_ = false;
+        throw RunFailure(failure);
+      }
+    }
     if (!budget_cells_.empty()) budget_rest(stage, rk);
   }
   const double step_length = to_dt_max ? dt_max : rk.length * dt;  // (dt_max / 3) * 3 may miss it by an ulp
@@ -421,6 +444,67 @@ double Solver<Model>::step(double dt_max) {
   ++steps;
   cell_steps += mesh_.n_cells;
   return step_length;
+}
+
+template <FlowModel Model>
+void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankExchange& exchange) {
+  if (static_cast<int>(decomposition.owned.size()) != mesh_.n_cells)
+    throw std::invalid_argument("set_decomposition: a decomposition of another mesh");
+  decomposition_ = &decomposition;
+  exchange_ = &exchange;
+  const auto& owned = decomposition.owned;
+  // the step: from the edges of owned cells only (every edge is some rank's); the frozen films'
+  // bound: from owned cells only
+  for (int e = 0; e < mesh_.n_edges; ++e) {
+    const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
+    if (!owned[l] && !(r >= 0 && owned[r])) edge_cfl_radius_[e] = INFINITY;
+  }
+  for (int c = 0; c < mesh_.n_cells; ++c)
+    if (!owned[c]) film_dt_bound_[c] = INFINITY;
+  active_.restrict_seeds(decomposition.seedable);
+  std::vector<int> watched;  // the received cells' blocks: material may arrive there
+  for (const auto& peer : decomposition.peers)
+    for (int c : peer.recv) watched.push_back(c / block_cells);
+  active_.watch_blocks(std::move(watched));
+  primitives_current_ = false;
+}
+
+template <FlowModel Model>
+void Solver<Model>::receive_halo(int stage) {
+  const int n = mesh_.n_cells;
+  if (!primitives_current_) compute_primitives(U_.data());  // the start of a run or after a change from outside
+  exchange_->exchange(U_.data(), NC, n);
+  // the received cells' records; at the step's start also their start state
+  for (const auto& peer : decomposition_->peers)
+    for (const int c : peer.recv) {
+      double Uc[NC];
+      load<NC>(U_.data(), c, n, Uc);
+      if (stage == 0)
+        for (int v = 0; v < NC; ++v) U0_[static_cast<std::size_t>(v) * n + c] = Uc[v];
+      double* record = &cell_[static_cast<std::size_t>(c) * NS];
+      cell_primitives(c, Uc, record);
+      std::copy_n(record, NS, &next_[static_cast<std::size_t>(c) * NS]);
+    }
+}
+
+template <FlowModel Model>
+double Solver<Model>::stage_outflow_distributed(double dt) {
+  // each boundary edge's part from its cell's owner, then summed in stage_outflow's order
+  const std::size_t nb = boundary_edges_.size();
+  outflow_parts_.assign(nb, 0.0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const int e = boundary_edges_[k];
+    const int c = mesh_.edge_cells[e][0];
+    if (!active_.edge_in(e) || !decomposition_->owned[c]) continue;
+    const double H = flux_[static_cast<std::size_t>(e) * NC];
+    const double f = options_.draining && H > 0.0 ? drain_[c] : 1.0;
+    outflow_parts_[k] = dt * mesh_.edge_length[e] * f * H;
+  }
+  exchange_->combine_disjoint(outflow_parts_.data(), static_cast<int>(nb));
+  // the edges out of the serial run's active set add zeros: no bit changes (the sum is never -0)
+  double out = 0.0;
+  for (std::size_t k = 0; k < nb; ++k) out += outflow_parts_[k];
+  return out;
 }
 
 template <FlowModel Model>

@@ -15,6 +15,8 @@
 #include "scheme/options.hpp"
 #include "solver/active_set.hpp"
 #include "solver/boundaries.hpp"
+#include "solver/decomposition.hpp"
+#include "solver/rank_exchange.hpp"
 #include "solver/ssp.hpp"
 
 namespace granfv {
@@ -107,6 +109,14 @@ class Solver {
   // budget's bed part).
   void set_gate(std::vector<int> edges, double opening_time);
 
+  // A distributed run (docs/distributed.md): this rank computes its region of the mesh (its
+  // owned cells and their ghosts), receives the ghosts' states from their owners at every stage,
+  // and takes the step, the choice to unfreeze and any failure over all ranks, so that its owned
+  // cells get the serial run's bits. The arrays stay the whole mesh's; cells outside the region
+  // are never read for an owned cell. Both must outlive the solver.
+  void set_decomposition(const Decomposition& decomposition, RankExchange& exchange);
+  const Decomposition* decomposition() const { return decomposition_; }
+
  private:
   template <class T>
   T velocity_factor(T h, T M) const;  // desingularised 1/M
@@ -162,6 +172,7 @@ class Solver {
   void ghost(const double* P, int e, double* G) const;
   void limit_thin_speed(int c, double* Uc) const;  // numerics.speed_limit_depth
   [[noreturn]] void fail(int c, const std::string& what);
+  std::string failure_message(int c, const std::string& what) const;  // fail()'s diagnosis
 
   const Mesh& mesh_;
   ChuteProfile chute_;
@@ -236,6 +247,14 @@ class Solver {
   void budget_rest(int stage, const SspTableau& rk);
   std::vector<int> gate_edges_;
   double gate_opening_ = 0.0;
+  const Decomposition* decomposition_ = nullptr;
+  RankExchange* exchange_ = nullptr;
+  std::vector<double> outflow_parts_;  // per boundary edge: its part of the stage's outflow
+  void receive_halo(int stage);      // the ghosts' states of this stage from their owners
+  double stage_outflow_distributed(double dt);  // stage_outflow's sum, over the owners' edges
+  // the lowest owned cell whose stored state is bad (negative: none) and its diagnosis
+  long bad_cell_ = -1;
+  std::string bad_message_;
   std::vector<int> budget_cells_;
   std::vector<CellBudget> budget_;
   std::vector<double> budget_expected_;  // per budgeted cell and component: the stage's explicit result

@@ -188,7 +188,11 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
   }
   cell_.swap(next_);
   if (bad) {
+    // distributed: only an owned cell's state counts (a ghost's is received again), and the
+    // step ends on every rank (Solver::step)
+    const unsigned char* owned = decomposition_ ? decomposition_->owned.data() : nullptr;
     for (int c = 0; c < n; ++c) {
+      if (owned && !owned[c]) continue;
       bool cell_bad = Uout[c] < 0.0;
       for (int v = 0; v < NC; ++v) cell_bad = cell_bad || !std::isfinite(Uout[static_cast<std::size_t>(v) * n + c]);
       if (cell_bad) {
@@ -196,7 +200,10 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
         s << "state (";
         for (int v = 0; v < NC; ++v) s << (v ? ", " : "") << Uout[static_cast<std::size_t>(v) * n + c];
         s << ") is " << (Uout[c] < 0.0 ? "negative in depth" : "not finite");
-        fail(c, s.str());
+        if (!exchange_) fail(c, s.str());
+        bad_cell_ = c;
+        bad_message_ = failure_message(c, s.str());
+        break;
       }
     }
   }

@@ -1,0 +1,163 @@
+#include "parallel/ranks.hpp"
+
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#ifdef GRANFV_MPI
+#include <mpi.h>
+#endif
+
+namespace granfv {
+
+#ifdef GRANFV_MPI
+
+namespace {
+
+bool started = false;
+int world_rank = 0, world_size = 1;
+
+// The decomposition's exchanges over MPI: per stage, each peer's cells packed in their
+// (ascending) order, non-blocking sends and receives, then the received ones unpacked.
+class MpiExchange final : public RankExchange {
+ public:
+  explicit MpiExchange(const Decomposition& d) : d_(d), send_(d.peers.size()), recv_(d.peers.size()) {}
+
+  void exchange(double* U, int components, int n) override {
+    const std::size_t np = d_.peers.size();
+    std::vector<MPI_Request> requests(2 * np);
+    for (std::size_t p = 0; p < np; ++p) {
+      const auto& peer = d_.peers[p];
+      recv_[p].resize(peer.recv.size() * components);
+      MPI_Irecv(recv_[p].data(), static_cast<int>(recv_[p].size()), MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests[p]);
+    }
+    for (std::size_t p = 0; p < np; ++p) {
+      const auto& peer = d_.peers[p];
+      auto& out = send_[p];
+      out.resize(peer.send.size() * components);
+      std::size_t k = 0;
+      for (int c : peer.send)
+        for (int v = 0; v < components; ++v) out[k++] = U[static_cast<std::size_t>(v) * n + c];
+      MPI_Isend(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests[np + p]);
+    }
+    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+    for (std::size_t p = 0; p < np; ++p) {
+      std::size_t k = 0;
+      for (int c : d_.peers[p].recv)
+        for (int v = 0; v < components; ++v) U[static_cast<std::size_t>(v) * n + c] = recv_[p][k++];
+    }
+  }
+  void min(double* values, int count) override {
+    MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  }
+  void combine_disjoint(double* values, int count) override {
+    MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  }
+  std::string first_failure(long cell, const std::string& message) override {
+    long mine = cell >= 0 ? cell : std::numeric_limits<long>::max(), lowest = mine;
+    MPI_Allreduce(&mine, &lowest, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+    if (lowest == std::numeric_limits<long>::max()) return {};
+    int from = mine == lowest ? world_rank : world_size, owner = from;
+    MPI_Allreduce(&from, &owner, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    return Ranks::broadcast(message, owner);
+  }
+
+ private:
+  const Decomposition& d_;
+  std::vector<std::vector<double>> send_, recv_;
+};
+
+}  // namespace
+
+void Ranks::start(int& argc, char**& argv) {
+  // under mpirun (Open MPI) or srun (Slurm) only: a plain run stays one process without MPI
+  if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE") && !std::getenv("PMIX_RANK")) return;
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  started = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &world_size);
+}
+void Ranks::stop() {
+  if (started) MPI_Finalize();
+  started = false;
+}
+int Ranks::rank() { return world_rank; }
+int Ranks::size() { return world_size; }
+void Ranks::barrier() {
+  if (started) MPI_Barrier(MPI_COMM_WORLD);
+}
+double Ranks::min(double x) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  return x;
+}
+double Ranks::max(double x) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return x;
+}
+long Ranks::min(long x) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+  return x;
+}
+long Ranks::sum(long x) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+  return x;
+}
+int Ranks::max(int x) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return x;
+}
+std::string Ranks::broadcast(const std::string& text, int from) {
+  if (!started) return text;
+  long length = static_cast<long>(text.size());
+  MPI_Bcast(&length, 1, MPI_LONG, from, MPI_COMM_WORLD);
+  std::string out = world_rank == from ? text : std::string(static_cast<std::size_t>(length), '\0');
+  MPI_Bcast(out.data(), static_cast<int>(length), MPI_CHAR, from, MPI_COMM_WORLD);
+  return out;
+}
+std::vector<std::vector<double>> Ranks::gather(const std::vector<double>& mine) {
+  if (!started) return {mine};
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(world_size), offsets(world_size + 1, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<double> all;
+  if (world_rank == 0) {
+    for (int r = 0; r < world_size; ++r) offsets[r + 1] = offsets[r] + counts[r];
+    all.resize(offsets[world_size]);
+  }
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::vector<std::vector<double>> out;
+  if (world_rank == 0)
+    for (int r = 0; r < world_size; ++r) out.emplace_back(all.begin() + offsets[r], all.begin() + offsets[r + 1]);
+  return out;
+}
+void Ranks::abort(int code) {
+  if (started) MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+std::unique_ptr<RankExchange> Ranks::exchange(const Decomposition& decomposition) {
+  return std::make_unique<MpiExchange>(decomposition);
+}
+
+#else  // a build without MPI: this process alone
+
+void Ranks::start(int&, char**&) {}
+void Ranks::stop() {}
+int Ranks::rank() { return 0; }
+int Ranks::size() { return 1; }
+void Ranks::barrier() {}
+double Ranks::min(double x) { return x; }
+double Ranks::max(double x) { return x; }
+long Ranks::min(long x) { return x; }
+int Ranks::max(int x) { return x; }
+long Ranks::sum(long x) { return x; }
+std::string Ranks::broadcast(const std::string& text, int) { return text; }
+std::vector<std::vector<double>> Ranks::gather(const std::vector<double>& mine) { return {mine}; }
+void Ranks::abort(int code) { std::exit(code); }
+std::unique_ptr<RankExchange> Ranks::exchange(const Decomposition&) {
+  throw std::logic_error("Ranks::exchange: this build has no MPI");
+}
+
+#endif
+
+}  // namespace granfv

@@ -1,0 +1,41 @@
+// The processes of a run (docs/distributed.md): MPI's world under mpirun, or this process alone
+// (a build without MPI, or a run not started by mpirun). Collective calls: every rank makes the
+// same ones in the same order.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/decomposition.hpp"
+#include "solver/rank_exchange.hpp"
+
+namespace granfv {
+
+class Ranks {
+ public:
+  // Starts MPI where the process was started by mpirun (or srun) and the build has MPI; once.
+  static void start(int& argc, char**& argv);
+  static void stop();
+  static int rank();
+  static int size();
+  static bool root() { return rank() == 0; }
+  static bool distributed() { return size() > 1; }
+
+  static void barrier();
+  static double min(double x);
+  static double max(double x);
+  static long min(long x);
+  static int max(int x);
+  static long sum(long x);
+  // from's text, on every rank
+  static std::string broadcast(const std::string& text, int from);
+  // Every rank's values, in rank order, on the root (empty elsewhere).
+  static std::vector<std::vector<double>> gather(const std::vector<double>& mine);
+  // Ends every rank with this exit code (a rank that cannot go on while others wait).
+  [[noreturn]] static void abort(int code);
+
+  // The solver's exchanges for this rank's part of a decomposition.
+  static std::unique_ptr<RankExchange> exchange(const Decomposition& decomposition);
+};
+
+}  // namespace granfv

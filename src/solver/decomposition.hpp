@@ -1,0 +1,47 @@
+// The decomposition of a mesh for a distributed run (docs/distributed.md): which rank owns each
+// block of ActiveSet::block_cells consecutive cells (METIS's k-way partition of the blocks'
+// graph, weighted by their cells), each rank's region (its cells and the rings of ghosts a stage
+// reads) and the cells it sends to and receives from each other rank per stage.
+//
+// Whole blocks per rank: every reduction the serial run makes block by block (the diagnostics'
+// sums) is then one rank's, with the serial bits, and summed over the blocks in their order.
+#pragma once
+#include <vector>
+
+#include "mesh/mesh.hpp"
+
+namespace granfv {
+
+struct Decomposition {
+  int rank = 0, ranks = 1;
+  int halo_depth = 0;                   // rings of ghosts around the owned cells
+  std::vector<int> block_owner;         // per block of ActiveSet::block_cells cells: its rank
+  std::vector<unsigned char> owned;     // per cell: 1 where this rank owns it
+  std::vector<unsigned char> region;    // per cell: owned or within halo_depth rings of one
+  std::vector<unsigned char> seedable;  // per cell: within seed_depth rings (material there may seed the active set)
+  // per other rank that this one exchanges with: this rank's owned cells in its region (sent)
+  // and its owned cells in this region (received), ascending
+  struct Peer {
+    int rank;
+    std::vector<int> send, recv;
+  };
+  std::vector<Peer> peers;
+  std::vector<int> owned_cells;         // ascending
+  bool distributed() const { return ranks > 1; }
+  int owner_of_cell(int c) const;
+};
+
+// The rings a stage's update of an owned cell depends on, for a step of `stages` stages: the
+// cell's reconstruction, its edges' fluxes and its neighbours' draining factors read three
+// rings; whether a cell within those is in the active set depends on the seeds within `stages`
+// rings of it, and a seed (material not frozen) on the state within 2 stages rings of it.
+inline int halo_depth_for(int stages) { return 3 + 3 * stages; }
+inline int seed_depth_for(int stages) { return 3 + stages; }
+
+// Rank `rank` of `ranks`. Deterministic for a mesh and rank count (METIS seeded).
+Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages);
+
+// The owner of every block (the first part of decompose(): the same on every rank).
+std::vector<int> partition_blocks(const Mesh& mesh, int ranks);
+
+}  // namespace granfv

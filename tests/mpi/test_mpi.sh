@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Distributed runs give the serial run's bits (docs/distributed.md): chute_dam_dry and
+# chute_wedge_wet, shortened and coarsened, on 1, 2, 3 and 4 ranks (oversubscribed on this
+# 2-core machine) against the plain run: the final checkpoint and the last VTU byte for byte.
+# A 3-rank checkpoint continues on 2 ranks to the serial run's bits. A run that breaks down ends
+# every rank with exit 3 and one diagnosis, the serial one; SIGTERM to the ranks gives a
+# checkpoint and exit 130.
+# Usage: test_mpi.sh GRANFV SOURCE_DIR
+set -u
+granfv=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mpirun=(mpirun --oversubscribe -x OMP_NUM_THREADS=1)
+[ "$(id -u)" -eq 0 ] && mpirun+=(--allow-run-as-root)
+failed=0
+passed=0
+ok() { passed=$((passed + 1)); }
+no() { failed=$((failed + 1)); echo "FAIL $*"; }
+coarse=(--threads 1 --set mesh.parameters.size_far=0.024 --set time.output_interval=0.05)
+
+same_run() {  # NAME DIR_A DIR_B: the final checkpoint and the last VTU the same bytes
+  local last
+  last=$(ls "$2/$1"_0*.vtu | tail -1)
+  cmp -s "$2/$1.ckpt" "$3/$1.ckpt" && cmp -s "$last" "$3/$(basename "$last")"
+}
+
+for scene in chute_dam_dry:0.3 chute_wedge_wet:0.15; do
+  name=${scene%%:*}
+  end=${scene##*:}
+  args=("$src/scenes/$name.toml" --quiet "${coarse[@]}" --set time.end="$end" --set "time.output_times=[$end]")
+  "$granfv" run "${args[@]}" --out "$work/$name.serial" > "$work/$name.serial.log" 2>&1 || no "$name serial: $(cat "$work/$name.serial.log")"
+  for n in 1 2 3 4; do
+    "${mpirun[@]}" -n $n "$granfv" run "${args[@]}" --out "$work/$name.$n" > "$work/$name.$n.log" 2>&1
+    code=$?
+    if [ $code -eq 0 ] && same_run "$name" "$work/$name.serial" "$work/$name.$n"; then ok; else no "$name on $n ranks (exit $code): not the serial bits: $(tail -3 "$work/$name.$n.log")"; fi
+  done
+done
+
+# a 3-rank checkpoint at t = 0.15 continued on 2 ranks to 0.3: the serial run's 0.3
+args=("$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --set "time.output_times=[0.15]")
+"$granfv" run "${args[@]}" --set time.end=0.3 --out "$work/restart.serial" > "$work/restart.serial.log" 2>&1 || no "serial to 0.3: $(cat "$work/restart.serial.log")"
+"${mpirun[@]}" -n 3 "$granfv" run "${args[@]}" --set time.end=0.15 --out "$work/restart" > "$work/restart3.log" 2>&1 || no "3 ranks to 0.15: $(tail -3 "$work/restart3.log")"
+"${mpirun[@]}" -n 2 "$granfv" run "${args[@]}" --set time.end=0.3 --out "$work/restart" --restart "$work/restart/chute_dam_dry.ckpt" > "$work/restart2.log" 2>&1
+code=$?
+if [ $code -eq 0 ] && same_run chute_dam_dry "$work/restart.serial" "$work/restart"; then ok; else no "restart of a 3-rank checkpoint on 2 ranks (exit $code): $(tail -3 "$work/restart2.log")"; fi
+
+# a run that breaks down (a speed limit below the flow's, found by one rank): exit 3 on every
+# rank, the serial run's diagnosis once, the serial run's last good state
+bad=("$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --set time.end=0.3 --set "time.output_times=[0.15]" --set numerics.max_speed=1.0)
+"$granfv" run "${bad[@]}" --out "$work/fail.serial" > "$work/fail.serial.log" 2>&1
+"${mpirun[@]}" -n 3 "$granfv" run "${bad[@]}" --out "$work/fail.3" > "$work/fail.3.log" 2>&1
+code=$?
+[ $code -eq 3 ] && ok || no "breakdown on 3 ranks: exit $code, expected 3"
+[ "$(grep -c 'run failed' "$work/fail.3.log")" -eq 1 ] && grep -qF "$(cat "$work/fail.serial.log")" "$work/fail.3.log" && ok ||
+  no "breakdown on 3 ranks: not the serial diagnosis once: $(cat "$work/fail.3.log")"
+cmp -s "$work/fail.serial/chute_dam_dry.ckpt" "$work/fail.3/chute_dam_dry.ckpt" &&
+  cmp -s "$work/fail.serial/chute_dam_dry_last_good.vtu" "$work/fail.3/chute_dam_dry_last_good.vtu" && ok ||
+  no "breakdown on 3 ranks: not the serial last good state"
+
+# SIGTERM to the ranks (as a batch system's cancel sends it to every task): a checkpoint, exit 130
+"${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --out "$work/term" > "$work/term.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  [ "$(cat "$work/term/chute_dam_dry_diagnostics.csv" 2> /dev/null | wc -l)" -ge 20 ] && break
+  sleep 0.1
+done
+pkill -TERM -P $pid
+wait $pid
+code=$?
+[ $code -eq 130 ] && [ -f "$work/term/chute_dam_dry.ckpt" ] && grep -q "continue with --restart" "$work/term.log" && ok ||
+  no "SIGTERM on 2 ranks: exit $code: $(cat "$work/term.log")"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,72 @@
+// The decomposition of a distributed run (solver/decomposition.hpp): whole blocks per rank,
+// every cell owned once, the region is the owned cells and halo_depth rings of ghosts, and what
+// one rank sends another is what that one receives from it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "solver/active_set.hpp"
+#include "solver/decomposition.hpp"
+#include "test_support.hpp"
+
+using namespace granfv;
+
+TEST(Decomposition, RanksOwnWholeBlocksAndExchangeWhatTheOthersNeed) {
+  const Mesh m = test::rectangle(0, 2, 0, 1, 0.03);
+  constexpr int B = ActiveSet::block_cells;
+  for (int ranks : {1, 2, 3, 5}) {
+    std::vector<Decomposition> d;
+    for (int r = 0; r < ranks; ++r) d.push_back(decompose(m, ranks, r, 2));
+    std::vector<int> owners(m.n_cells, 0);
+    for (int r = 0; r < ranks; ++r) {
+      EXPECT_EQ(d[r].block_owner, d[0].block_owner) << "every rank sees the same partition";
+      EXPECT_EQ(d[r].halo_depth, halo_depth_for(2));
+      EXPECT_FALSE(d[r].owned_cells.empty()) << ranks << " ranks, rank " << r;
+      for (int c = 0; c < m.n_cells; ++c) {
+        owners[c] += d[r].owned[c];
+        EXPECT_EQ(d[r].owned[c] != 0, d[r].block_owner[c / B] == r);
+        if (d[r].owned[c]) EXPECT_TRUE(d[r].region[c] && d[r].seedable[c]);
+        if (d[r].seedable[c]) EXPECT_TRUE(d[r].region[c]);
+      }
+      // the region is closed under halo_depth rings: a cell's neighbour at ring k < depth is in
+      std::vector<int> ring(m.n_cells, -1), frontier;
+      for (int c : d[r].owned_cells) ring[c] = 0, frontier.push_back(c);
+      for (int k = 1; k <= d[r].halo_depth; ++k) {
+        std::vector<int> next;
+        for (int c : frontier)
+          for (int nb : m.cell_neighbors[c])
+            if (nb >= 0 && ring[nb] < 0) ring[nb] = k, next.push_back(nb);
+        frontier.swap(next);
+      }
+      for (int c = 0; c < m.n_cells; ++c) {
+        EXPECT_EQ(d[r].region[c] != 0, ring[c] >= 0) << "cell " << c;
+        EXPECT_EQ(d[r].seedable[c] != 0, ring[c] >= 0 && ring[c] <= seed_depth_for(2)) << "cell " << c;
+      }
+    }
+    for (int c = 0; c < m.n_cells; ++c) ASSERT_EQ(owners[c], 1) << "cell " << c << " owned once";
+    // what r sends q is what q receives from r; received cells are the region's ghosts
+    for (int r = 0; r < ranks; ++r)
+      for (const auto& peer : d[r].peers) {
+        const auto& other = d[peer.rank];
+        auto back = std::find_if(other.peers.begin(), other.peers.end(), [&](const auto& p) { return p.rank == r; });
+        ASSERT_NE(back, other.peers.end());
+        EXPECT_EQ(peer.send, back->recv);
+        EXPECT_EQ(peer.recv, back->send);
+        for (int c : peer.recv) EXPECT_TRUE(d[r].region[c] && !d[r].owned[c] && other.owned[c]);
+      }
+    // every ghost is received from its owner
+    for (int r = 0; r < ranks; ++r) {
+      std::vector<char> received(m.n_cells, 0);
+      for (const auto& peer : d[r].peers)
+        for (int c : peer.recv) received[c] = 1;
+      for (int c = 0; c < m.n_cells; ++c)
+        if (d[r].region[c] && !d[r].owned[c]) EXPECT_TRUE(received[c]) << "ghost " << c << " of rank " << r;
+    }
+  }
+}
+
+TEST(Decomposition, MoreRanksThanBlocksIsRefused) {
+  const Mesh m = test::rectangle(0, 1, 0, 1, 0.2);
+  const int blocks = (m.n_cells + ActiveSet::block_cells - 1) / ActiveSet::block_cells;
+  EXPECT_THROW(decompose(m, blocks + 1, 0, 2), std::invalid_argument);
+}
