@@ -218,7 +218,7 @@ double Solver<Model>::stage_outflow(double dt) const {
     if (!active_.edge_in(e)) continue;  // not computed this stage: no material beside it
     const double H = flux_[static_cast<std::size_t>(e) * NC];
     const double f = options_.draining && H > 0.0 ? drain_[mesh_.edge_cells[e][0]] : 1.0;
-    out += dt * mesh_.edge_length[e] * f * H;
+    out = std::fma(dt * mesh_.edge_length[e] * f, H, out);  // fused: the distributed sum repeats it
   }
   return out;
 }
@@ -489,21 +489,22 @@ void Solver<Model>::receive_halo(int stage) {
 
 template <FlowModel Model>
 double Solver<Model>::stage_outflow_distributed(double dt) {
-  // each boundary edge's part from its cell's owner, then summed in stage_outflow's order
+  // each boundary edge's two factors from its cell's owner, then summed as stage_outflow sums
   const std::size_t nb = boundary_edges_.size();
-  outflow_parts_.assign(nb, 0.0);
+  outflow_parts_.assign(2 * nb, 0.0);
   for (std::size_t k = 0; k < nb; ++k) {
     const int e = boundary_edges_[k];
     const int c = mesh_.edge_cells[e][0];
     if (!active_.edge_in(e) || !decomposition_->owned[c]) continue;
     const double H = flux_[static_cast<std::size_t>(e) * NC];
     const double f = options_.draining && H > 0.0 ? drain_[c] : 1.0;
-    outflow_parts_[k] = dt * mesh_.edge_length[e] * f * H;
+    outflow_parts_[2 * k] = dt * mesh_.edge_length[e] * f;
+    outflow_parts_[2 * k + 1] = H;
   }
-  exchange_->combine_disjoint(outflow_parts_.data(), static_cast<int>(nb));
+  exchange_->combine_disjoint(outflow_parts_.data(), static_cast<int>(2 * nb));
   // the edges out of the serial run's active set add zeros: no bit changes (the sum is never -0)
   double out = 0.0;
-  for (std::size_t k = 0; k < nb; ++k) out += outflow_parts_[k];
+  for (std::size_t k = 0; k < nb; ++k) out = std::fma(outflow_parts_[2 * k], outflow_parts_[2 * k + 1], out);
   return out;
 }
 

@@ -249,7 +249,7 @@ class Solver {
   double gate_opening_ = 0.0;
   const Decomposition* decomposition_ = nullptr;
   RankExchange* exchange_ = nullptr;
-  std::vector<double> outflow_parts_;  // per boundary edge: its part of the stage's outflow
+  std::vector<double> outflow_parts_;  // per boundary edge: the two factors of its part of the stage's outflow
   void receive_halo(int stage);      // the ghosts' states of this stage from their owners
   double stage_outflow_distributed(double dt);  // stage_outflow's sum, over the owners' edges
   // the lowest owned cell whose stored state is bad (negative: none) and its diagnosis

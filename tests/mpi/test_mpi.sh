@@ -37,6 +37,18 @@ for scene in chute_dam_dry:0.3 chute_wedge_wet:0.15; do
   done
 done
 
+# fully wet, with outflow (the outflow's sum over the ranks' edges): a dam break onto a layer
+sed -e "s|../../geo/|$src/geo/|" -e 's/^depth_right = 0.0/depth_right = 0.02/' -e 's/^end = 0.8/end = 0.4/' \
+  "$src/scenes/stress/dam_break_dry.toml" > "$work/wet.toml"
+args=("$work/wet.toml" --quiet --threads 1 --set mesh.parameters.size_far=0.02)
+"$granfv" run "${args[@]}" --out "$work/wet.serial" > "$work/wet.serial.log" 2>&1 || no "wet serial: $(cat "$work/wet.serial.log")"
+grep -q "outflow 0 of" "$work/wet.serial.log" && no "wet: no outflow: $(cat "$work/wet.serial.log")"
+for n in 2 3; do
+  "${mpirun[@]}" -n $n "$granfv" run "${args[@]}" --out "$work/wet.$n" > "$work/wet.$n.log" 2>&1
+  code=$?
+  if [ $code -eq 0 ] && same_run stress_dam_break_dry "$work/wet.serial" "$work/wet.$n"; then ok; else no "wet dam break on $n ranks (exit $code): not the serial bits: $(tail -3 "$work/wet.$n.log")"; fi
+done
+
 # a 3-rank checkpoint at t = 0.15 continued on 2 ranks to 0.3: the serial run's 0.3
 args=("$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --set "time.output_times=[0.15]")
 "$granfv" run "${args[@]}" --set time.end=0.3 --out "$work/restart.serial" > "$work/restart.serial.log" 2>&1 || no "serial to 0.3: $(cat "$work/restart.serial.log")"
