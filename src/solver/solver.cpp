@@ -170,9 +170,11 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
   unsigned char* seeds = active_.seeds();
   const bool freezing = freeze && Model::rest_is_steady && options_.rest_preserving && options_.dry_depth > 0.0;
   int live = 0;  // cells with material (not frozen films when freezing)
+  int live_seedable = 0;  // distributed: of them, the cells that may seed (Decomposition::seedable)
+  const unsigned char* seedable = decomposition_ ? decomposition_->seedable.data() : nullptr;
   const double* qx = U + static_cast<std::size_t>(Model::momentum_x) * n;
   const double* qy = U + static_cast<std::size_t>(Model::momentum_y) * n;
-#pragma omp parallel for schedule(static) reduction(+ : live)
+#pragma omp parallel for schedule(static) reduction(+ : live, live_seedable)
   for (int k = 0; k < nc; ++k) {
     const auto [first, last] = active_.cells_of(candidates[k]);
     for (int c = first; c < last; ++c) {
@@ -183,9 +185,15 @@ void Solver<Model>::build_active_set(const double* U, bool from_outside, bool fr
         in = !(model_.depth(Uc) < options_.dry_depth && qx[c] == 0.0 && qy[c] == 0.0);
       }
       live += seeds[c] = in;
+      if (seedable) live_seedable += in && seedable[c];
     }
   }
   if (live == n) return active_.activate_all();  // every cell holds material (a fully wet mesh)
+  // distributed: where every cell that may seed holds live material, the set is the region's
+  // cells within the rings of them, the same at every such build: the last one's stays
+  const bool all_seedable_live = seedable && freeze && !from_outside && live_seedable == seedable_cells_;
+  if (all_seedable_live && all_seedable_live_) return;
+  all_seedable_live_ = all_seedable_live;
   active_.grow(U, freezing, film_dt_bound_);
   // a cell leaving the set is dry or a frozen film and stays so until it comes back: its entry in
   // the buffer the coming updates would not write is made the one it has in cell_
@@ -413,7 +421,10 @@ double Solver<Model>::step(double dt_max) {
   bool to_dt_max = false;   // the step ends at dt_max exactly (an output time)
   for (int stage = 0; stage < rk.stages; ++stage) {
     stage_time_ = time + rk.stage_time[stage] * dt;  // what boundary data see
-    if (exchange_) receive_halo(stage);
+    if (exchange_) {
+      PhaseClock clock(times.seconds[0]);
+      receive_halo(stage);
+    }
     start_stage(stage, from_outside);
     const double dt_cfl = stage_fluxes();
     if (stage == 0) dt = first_step(dt_cfl, dt_max, rk, to_dt_max);
@@ -462,6 +473,8 @@ void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankEx
   for (int c = 0; c < mesh_.n_cells; ++c)
     if (!owned[c]) film_dt_bound_[c] = INFINITY;
   active_.restrict_seeds(decomposition.seedable);
+  seedable_cells_ = static_cast<int>(std::count(decomposition.seedable.begin(), decomposition.seedable.end(), 1));
+  all_seedable_live_ = false;
   std::vector<int> watched;  // the received cells' blocks: material may arrive there
   for (const auto& peer : decomposition.peers)
     for (int c : peer.recv) watched.push_back(c / block_cells);

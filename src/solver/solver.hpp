@@ -253,6 +253,8 @@ class Solver {
   void receive_halo(int stage);      // the ghosts' states of this stage from their owners
   double stage_outflow_distributed(double dt);  // stage_outflow's sum, over the owners' edges
   // the lowest owned cell whose stored state is bad (negative: none) and its diagnosis
+  int seedable_cells_ = 0;           // Decomposition::seedable's count
+  bool all_seedable_live_ = false;   // the last active set was built with every such cell live
   long bad_cell_ = -1;
   std::string bad_message_;
   std::vector<int> budget_cells_;
