@@ -88,11 +88,6 @@ class ObstacleLoads {
   }
 
   bool empty() const { return obstacles_.empty(); }
-  // No loads (a distributed run: docs/distributed.md, what is not built)
-  void disable() {
-    obstacles_.clear();
-    s_.set_budget_cells({});
-  }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   std::string names() const {
     std::string all;
@@ -100,34 +95,63 @@ class ObstacleLoads {
     return all;
   }
 
-  // After an accepted step of this length, ending at `time`.
+  // After an accepted step of this length, ending at `time`: each budgeted cell's terms, then
+  // their sums per obstacle in the cells' order.
   void record(double step_length, double time) {
-    const auto& cells = s_.budget_cells();
-    const auto& budget = s_.budget();
+    terms_.resize(term_width * s_.budget_cells().size());
+    for (std::size_t k = 0; k < s_.budget_cells().size(); ++k) cell_terms(k, step_length, &terms_[term_width * k]);
+    exit_terms_.clear();
+    for (const Obstacle& ob : obstacles_)
+      for (const auto& [k, i] : ob.crest_exits) exit_terms_.push_back(exit_term(k, i));
+    sum_terms(time);
+  }
+
+  // Budgeted cell k's part of the loads over a step of this length: the bed-parallel traction
+  // (x, y), the normal load and the basal shear along x [N] (a distributed run's owner computes
+  // it, the root sums: sum_terms).
+  static constexpr int term_width = 4;
+  void cell_terms(std::size_t k, double step_length, double* out) const {
+    const auto& b = s_.budget()[k];
+    const int c = s_.budget_cells()[k];
     const Model& model = s_.model();
     const double rho = model.force_density();
     constexpr int mx = Model::momentum_x, my = Model::momentum_y;
+    double P[Model::n_prim];
+    s_.primitive(c, P);
+    // the flow's force on the obstacle: minus the obstacle's on the flow
+    const double shear_x = -rho * b.rest[mx] / step_length, shear_y = -rho * b.rest[my] / step_length;
+    out[0] = -rho * b.bed[0] / step_length + shear_x;
+    out[1] = -rho * b.bed[1] / step_length + shear_y;
+    out[2] = P[0] > 0.0 ? rho * model.weight(P, s_.slope(c).cos_zeta) * s_.mesh().area[c] : 0.0;
+    out[3] = shear_x;
+  }
+  // the depth that left budgeted cell k's crest through its local edge i this step
+  double exit_term(std::size_t k, int i) const { return s_.model().depth(s_.budget()[k].edge_in[i]); }
+  // the crest exits in order: obstacle by obstacle, each one's list
+  std::vector<std::pair<std::size_t, int>> crest_exits() const {
+    std::vector<std::pair<std::size_t, int>> all;
+    for (const Obstacle& ob : obstacles_) all.insert(all.end(), ob.crest_exits.begin(), ob.crest_exits.end());
+    return all;
+  }
+  // The terms of every budgeted cell (term_width each) and crest exit, to sum.
+  std::vector<double>& terms() { return terms_; }
+  std::vector<double>& exit_terms() { return exit_terms_; }
+  void sum_terms(double time) {
+    std::size_t exit = 0;
     for (Obstacle& ob : obstacles_) {
       double fx = 0, fy = 0, fz = 0, along = 0, cross = 0, normal = 0, shear = 0;
       for (std::size_t k = ob.first; k < ob.first + ob.count; ++k) {
-        const auto& b = budget[k];
-        const int c = cells[k];
-        double P[Model::n_prim];
-        s_.primitive(c, P);
-        // the flow's force on the obstacle: minus the obstacle's on the flow
-        const double shear_x = -rho * b.rest[mx] / step_length, shear_y = -rho * b.rest[my] / step_length;
-        const double tx = -rho * b.bed[0] / step_length + shear_x, ty = -rho * b.bed[1] / step_length + shear_y;
-        const double n = P[0] > 0.0 ? rho * model.weight(P, s_.slope(c).cos_zeta) * s_.mesh().area[c] : 0.0;
+        const double tx = terms_[term_width * k], ty = terms_[term_width * k + 1], n = terms_[term_width * k + 2];
         const auto [dX, dZ] = downslope_[k];
         // e_normal = (-dZ, 0, dX): the bed normal pointing out of the bed
         fx += tx * dX + n * dZ;
         fy += ty;
         fz += tx * dZ - n * dX;
-        along += tx, cross += ty, normal += n, shear += shear_x;
+        along += tx, cross += ty, normal += n, shear += terms_[term_width * k + 3];
       }
       ob.force[0] = fx, ob.force[1] = fy, ob.force[2] = fz;
       ob.downslope = along, ob.cross = cross, ob.normal = normal, ob.shear_downslope = shear;
-      for (const auto& [k, i] : ob.crest_exits) ob.overflow -= model.depth(budget[k].edge_in[i]);
+      for (std::size_t j = 0; j < ob.crest_exits.size(); ++j) ob.overflow -= exit_terms_[exit++];
       const double horizontal = std::hypot(fx, fy);
       if (horizontal > ob.peak_horizontal) ob.peak_horizontal = horizontal, ob.peak_horizontal_time = time;
       if (along > ob.peak_downslope) ob.peak_downslope = along, ob.peak_downslope_time = time;
@@ -225,6 +249,7 @@ class ObstacleLoads {
  private:
   Solver<Model>& s_;
   std::vector<Obstacle> obstacles_;
+  std::vector<double> terms_, exit_terms_;  // record()'s, per budgeted cell and per crest exit
   std::vector<std::array<double, 2>> downslope_;  // per budget cell: e_downslope's (X, Z)
 };
 

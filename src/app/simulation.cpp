@@ -61,10 +61,6 @@ class Run {
       throw InputError(sc_.file, "[model] bulk_density",
                        "missing: the mesh " + sc_.mesh_file + " has obstacles (" + loads_.names() +
                            ") whose loads in newtons need the flow's bulk density (expected kg/m^3, e.g. 639 for Vestolen)");
-    if (dist_ && !loads_.empty()) {
-      loads_.disable();
-      if (root_ && !opt_.quiet) std::printf("note: a distributed run writes no obstacle loads (docs/distributed.md)\n");
-    }
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
     base_ = (std::filesystem::path(dir_) / sc_.name).string();
     Checkpoint restart;
@@ -132,7 +128,7 @@ class Run {
             write_checkpoint_file(next);
         }
         auto t2 = std::chrono::steady_clock::now();
-        if (!loads_.empty()) loads_.record(dt, solver_.time);
+        if (!loads_.empty()) record_loads(dt);
         gather_probes();
         on_root([&] { write_diagnostics(dt); });
         auto t3 = std::chrono::steady_clock::now();
@@ -244,28 +240,29 @@ class Run {
     if (!dist_ || gathered_) return;
     gathered_ = true;
     constexpr int NC = Model::n_cons, NK = FieldRecorder<Model>::n_peaks;
-    const int n = mesh_.n_cells;
-    std::vector<double> mine;
+    std::vector<double>& mine = gather_send_;
+    mine.clear();
     if (!root_) {
-      mine.reserve(decomposition_.owned_cells.size() * (NC + NK));
+      mine.resize(decomposition_.owned_cells.size() * (NC + NK));
+      double* out = mine.data();
       for (const int c : decomposition_.owned_cells) {
-        for (int v = 0; v < NC; ++v) mine.push_back(solver_.cons(v)[c]);
-        double peaks[NK];
-        recorder_.peaks(c, peaks);
-        mine.insert(mine.end(), peaks, peaks + NK);
+        for (int v = 0; v < NC; ++v) out[v] = solver_.cons(v)[c];
+        recorder_.peaks(c, out + NC);
+        out += NC + NK;
       }
     }
-    const auto all = Ranks::gather(mine);
+    Ranks::gather(mine, gathered_cells_);
     if (!root_) return;
-    for (std::size_t r = 1; r < all.size(); ++r) {
-      const double* in = all[r].data();
+    double* U[NC];
+    for (int v = 0; v < NC; ++v) U[v] = solver_.mutable_cons(v);
+    for (int r = 1; r < Ranks::size(); ++r) {
+      const double* in = gathered_cells_.begin(r);
       for (const int c : owned_by_[r]) {
-        for (int v = 0; v < NC; ++v) solver_.mutable_cons(v)[c] = in[v];
+        for (int v = 0; v < NC; ++v) U[v][c] = in[v];
         recorder_.set_peaks(c, in + NC);
         in += NC + NK;
       }
     }
-    (void)n;
     untrimmed_ = true;
   }
   // Distributed: the cells out of this rank's region emptied (never read for an owned cell; so
@@ -451,6 +448,43 @@ class Run {
     if (dist_) active_total_ = Ranks::sum(owned_active);
   }
 
+  // The obstacles' loads after a step. Distributed: each rank's owned budgeted cells' terms and
+  // crest exits, summed on the root in the serial order (ObstacleLoads::sum_terms).
+  void record_loads(double dt) {
+    if (!dist_) return loads_.record(dt, solver_.time);
+    const std::vector<int>& cells = solver_.budget_cells();
+    if (crest_exits_.empty()) crest_exits_ = loads_.crest_exits();
+    constexpr int W = ObstacleLoads<Model>::term_width;
+    std::vector<double>& mine = gather_send_;  // records of 1 + W: the cell's position, its terms; -1 - exit, its depth
+    mine.clear();
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      if (!decomposition_.owned[cells[k]]) continue;
+      mine.push_back(static_cast<double>(k));
+      mine.resize(mine.size() + W);
+      loads_.cell_terms(k, dt, &mine[mine.size() - W]);
+    }
+    for (std::size_t j = 0; j < crest_exits_.size(); ++j) {
+      const auto [k, i] = crest_exits_[j];
+      if (!decomposition_.owned[cells[k]]) continue;
+      mine.push_back(-1.0 - static_cast<double>(j));
+      mine.push_back(loads_.exit_term(k, i));
+      mine.resize(mine.size() + W - 1, 0.0);
+    }
+    Ranks::gather(mine, gathered_small_);
+    if (!root_) return;
+    std::vector<double>& terms = loads_.terms();
+    std::vector<double>& exits = loads_.exit_terms();
+    terms.assign(W * cells.size(), 0.0);
+    exits.assign(crest_exits_.size(), 0.0);
+    const std::vector<double>& in = gathered_small_.values;
+    for (std::size_t r = 0; r < in.size(); r += 1 + W) {
+      const long at = static_cast<long>(in[r]);
+      if (at >= 0) std::copy_n(&in[r + 1], W, &terms[W * at]);
+      else exits[-1 - at] = in[r + 1];
+    }
+    loads_.sum_terms(solver_.time);
+  }
+
   // Distributed: every rank's block sums on the root, in block order (the serial run's order:
   // blocks that another rank's serial list has and this one's lacks add zeros).
   void gather_block_stats() {
@@ -459,13 +493,13 @@ class Run {
       const Stats& st = block_stats_[k];
       mine.insert(mine.end(), {static_cast<double>(owned_blocks_[k]), st.mass, st.solid, st.ke, st.vmax, st.front});
     }
-    const auto all = Ranks::gather(mine);
+    Ranks::gather(mine, gathered_small_);
     block_stats_.clear();
     if (!root_) return;
     std::vector<std::pair<int, Stats>> merged;
-    for (const auto& from : all)
-      for (std::size_t i = 0; i < from.size(); i += 6)
-        merged.push_back({static_cast<int>(from[i]), Stats{from[i + 1], from[i + 2], from[i + 3], from[i + 4], from[i + 5]}});
+    const std::vector<double>& from = gathered_small_.values;
+    for (std::size_t i = 0; i < from.size(); i += 6)
+      merged.push_back({static_cast<int>(from[i]), Stats{from[i + 1], from[i + 2], from[i + 3], from[i + 4], from[i + 5]}});
     std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [block, st] : merged) block_stats_.push_back(st);
   }
@@ -613,12 +647,12 @@ class Run {
         mine.insert(mine.end(), o, o + Model::n_outputs);
       }
     }
-    const auto all = Ranks::gather(mine);
+    Ranks::gather(mine, gathered_small_);
     if (!root_) return;
     probe_gathered_.assign(probe_cells_.size() * probe_width, 0.0);
-    for (const auto& from : all)
-      for (std::size_t i = 0; i < from.size(); i += 1 + probe_width)
-        std::copy_n(&from[i + 1], probe_width, &probe_gathered_[static_cast<std::size_t>(from[i]) * probe_width]);
+    for (const double* in = gathered_small_.values.data(); in < gathered_small_.values.data() + gathered_small_.values.size();
+         in += 1 + probe_width)
+      std::copy_n(in + 1, probe_width, &probe_gathered_[static_cast<std::size_t>(in[0]) * probe_width]);
   }
 
   void write_diagnostics(double dt) {
@@ -678,6 +712,9 @@ class Run {
   long active_total_ = 0;                   // the step's active cells over the ranks
   std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
   std::vector<int> owned_blocks_;
+  std::vector<std::pair<std::size_t, int>> crest_exits_;  // the obstacles' crest exits, in order
+  std::vector<double> gather_send_;                      // kept: no fresh memory per gather
+  Ranks::Gathered gathered_cells_, gathered_small_;
 };
 
 }  // namespace

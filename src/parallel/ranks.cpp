@@ -115,21 +115,22 @@ std::string Ranks::broadcast(const std::string& text, int from) {
   MPI_Bcast(out.data(), static_cast<int>(length), MPI_CHAR, from, MPI_COMM_WORLD);
   return out;
 }
-std::vector<std::vector<double>> Ranks::gather(const std::vector<double>& mine) {
-  if (!started) return {mine};
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(world_size), offsets(world_size + 1, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::vector<double> all;
-  if (world_rank == 0) {
-    for (int r = 0; r < world_size; ++r) offsets[r + 1] = offsets[r] + counts[r];
-    all.resize(offsets[world_size]);
+void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
+  if (!started) {
+    all.values = mine;
+    all.offsets = {0, static_cast<int>(mine.size())};
+    return;
   }
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-  std::vector<std::vector<double>> out;
-  if (world_rank == 0)
-    for (int r = 0; r < world_size; ++r) out.emplace_back(all.begin() + offsets[r], all.begin() + offsets[r + 1]);
-  return out;
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(world_size);
+  all.offsets.assign(world_size + 1, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (world_rank == 0) {
+    for (int r = 0; r < world_size; ++r) all.offsets[r + 1] = all.offsets[r] + counts[r];
+    all.values.resize(all.offsets[world_size]);
+  }
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.values.data(), counts.data(), all.offsets.data(), MPI_DOUBLE, 0,
+              MPI_COMM_WORLD);
 }
 void Ranks::abort(int code) {
   if (started) MPI_Abort(MPI_COMM_WORLD, code);
@@ -152,7 +153,10 @@ long Ranks::min(long x) { return x; }
 int Ranks::max(int x) { return x; }
 long Ranks::sum(long x) { return x; }
 std::string Ranks::broadcast(const std::string& text, int) { return text; }
-std::vector<std::vector<double>> Ranks::gather(const std::vector<double>& mine) { return {mine}; }
+void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
+  all.values = mine;
+  all.offsets = {0, static_cast<int>(mine.size())};
+}
 void Ranks::abort(int code) { std::exit(code); }
 std::unique_ptr<RankExchange> Ranks::exchange(const Decomposition&) {
   throw std::logic_error("Ranks::exchange: this build has no MPI");

@@ -29,8 +29,15 @@ class Ranks {
   static long sum(long x);
   // from's text, on every rank
   static std::string broadcast(const std::string& text, int from);
-  // Every rank's values, in rank order, on the root (empty elsewhere).
-  static std::vector<std::vector<double>> gather(const std::vector<double>& mine);
+  // Every rank's values, in rank order, on the root (empty elsewhere): rank r's are
+  // values[offsets[r] .. offsets[r + 1]). Kept by the caller: its memory is reused.
+  struct Gathered {
+    std::vector<double> values;
+    std::vector<int> offsets;
+    const double* begin(int r) const { return values.data() + offsets[r]; }
+    const double* end(int r) const { return values.data() + offsets[r + 1]; }
+  };
+  static void gather(const std::vector<double>& mine, Gathered& all);
   // Ends every rank with this exit code (a rank that cannot go on while others wait).
   [[noreturn]] static void abort(int code);
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Distributed runs give the serial run's bits (docs/distributed.md): chute_dam_dry and
 # chute_wedge_wet, shortened and coarsened, on 1, 2, 3 and 4 ranks (oversubscribed on this
-# 2-core machine) against the plain run: the final checkpoint and the last VTU byte for byte.
+# 2-core machine) against the plain run: the final checkpoint, the last VTU, the maps, the
+# diagnostics, loads and summaries byte for byte.
 # A 3-rank checkpoint continues on 2 ranks to the serial run's bits. A run that breaks down ends
 # every rank with exit 3 and one diagnosis, the serial one; SIGTERM to the ranks gives a
 # checkpoint and exit 130.
@@ -34,6 +35,15 @@ for scene in chute_dam_dry:0.3 chute_wedge_wet:0.15; do
     "${mpirun[@]}" -n $n "$granfv" run "${args[@]}" --out "$work/$name.$n" > "$work/$name.$n.log" 2>&1
     code=$?
     if [ $code -eq 0 ] && same_run "$name" "$work/$name.serial" "$work/$name.$n"; then ok; else no "$name on $n ranks (exit $code): not the serial bits: $(tail -3 "$work/$name.$n.log")"; fi
+    # the diagnostics (without the wall clock), the obstacles' loads and summaries, the maps
+    for f in "$work/$name.serial"/*.csv "$work/$name.serial/${name}_maps.vtu"; do
+      b=$(basename "$f")
+      if [ "$b" = "${name}_diagnostics.csv" ]; then
+        cmp -s <(cut -d, -f1-8 "$f") <(cut -d, -f1-8 "$work/$name.$n/$b") && ok || no "$name on $n ranks: $b differs"
+      else
+        cmp -s "$f" "$work/$name.$n/$b" && ok || no "$name on $n ranks: $b differs"
+      fi
+    done
   done
 done
 
