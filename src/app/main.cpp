@@ -428,6 +428,11 @@ int run_command(int argc, char** argv) {
   std::string restart;
   run->add_option("--out", out_dir, "output directory (overrides [output] directory)");
   run->add_option("--restart", restart, "continue from this checkpoint (OUT/<scene>.ckpt)");
+  double repartition = RunOptions{}.repartition_imbalance;
+  run->add_option("--repartition", repartition,
+                  "distributed: partition again by the active cells when the busiest rank owns more than this times the mean "
+                  "(0: never; docs/distributed.md)")
+      ->check(CLI::Range(0.0, 1e9));
   run->add_option("--threads", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::Range(0, 4096));
   run->add_flag("--quiet", quiet, "no progress lines");
   std::vector<std::string> run_sets;
@@ -557,6 +562,7 @@ int run_command(int argc, char** argv) {
       opt.threads = threads;
       opt.quiet = quiet;
       opt.restart = restart;
+      opt.repartition_imbalance = repartition;
       const RunSummary s = run_scene(scene, opt);
       if (!Ranks::root()) return s.interrupted ? 130 : 0;
       if (s.interrupted) {
@@ -579,6 +585,9 @@ int run_command(int argc, char** argv) {
       std::printf("\nwall: solver %.2f s, outputs and checkpoints %.2f s, per-step checks and diagnostics %.2f s, other %.2f s\n",
                   s.solver_seconds, s.output_seconds, s.check_seconds,
                   s.wall_seconds - s.solver_seconds - s.output_seconds - s.check_seconds);
+      if (Ranks::distributed())
+        std::printf("distributed: %d ranks, the blocks partitioned again %d times (%.2f s)\n", Ranks::size(), s.repartitions,
+                    s.repartition_seconds);
       std::printf("wrote %d VTU files; open in ParaView: %s\n", s.outputs_written, s.pvd.c_str());
       std::printf("hazard maps: %s\n", s.maps.c_str());
       if (!s.obstacles.empty()) std::printf("obstacles: loads per step in %s_loads.csv, summary in %s\n",

@@ -37,15 +37,7 @@ class Run {
       : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), solver_(mesh, chute_, model, sc.numerics, std::move(bcs)),
         loads_(solver_, chute_), recorder_(solver_, chute_, sc), vtu_(mesh, chute_, sc.physical_frame), schedule_(output_schedule(sc)),
         hash_(scene_hash(sc, mesh)) {
-    if (dist_) {  // a distributed run (docs/distributed.md): this rank's part of the mesh
-      decomposition_ = decompose(mesh, Ranks::size(), Ranks::rank(), tableau_of(sc.numerics.time_integrator).stages);
-      exchange_ = Ranks::exchange(decomposition_);
-      solver_.set_decomposition(decomposition_, *exchange_);
-      if (root_) {
-        owned_by_.resize(Ranks::size());
-        for (int c = 0; c < mesh.n_cells; ++c) owned_by_[decomposition_.owner_of_cell(c)].push_back(c);
-      }
-    }
+    if (dist_) partition({});  // a distributed run (docs/distributed.md): this rank's part of the mesh
   }
 
   RunSummary execute() {
@@ -134,6 +126,13 @@ class Run {
         auto t3 = std::chrono::steady_clock::now();
         sum_.check_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
         sum_.output_seconds += std::chrono::duration<double>(t2 - t1).count();
+        // after the step's outputs and loads (which read the budgets of the old owners' cells)
+        if (dist_ && opt_.repartition_imbalance > 0.0 && imbalance_ > opt_.repartition_imbalance &&
+            solver_.steps - last_repartition_ >= opt_.repartition_steps) {
+          const auto r0 = std::chrono::steady_clock::now();
+          repartition();
+          sum_.repartition_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+        }
         progress.update(solver_.time, solver_.steps, next == schedule_.size());
       }
     } catch (const RunFailure& e) {
@@ -445,7 +444,10 @@ class Run {
       solver_.primitive(cells[k], P);
       recorder_.track(cells[k], P, solver_.time);
     }
-    if (dist_) active_total_ = Ranks::sum(owned_active);
+    if (dist_) {
+      active_total_ = Ranks::sum(owned_active);
+      imbalance_ = Ranks::max(static_cast<double>(owned_active)) * Ranks::size() / std::max(1.0, static_cast<double>(active_total_));
+    }
   }
 
   // The obstacles' loads after a step. Distributed: each rank's owned budgeted cells' terms and
@@ -483,6 +485,52 @@ class Run {
       else exits[-1 - at] = in[r + 1];
     }
     loads_.sum_terms(solver_.time);
+  }
+
+  // Distributed: this rank's part of the mesh, the blocks weighted (empty: by their cells).
+  void partition(const std::vector<int>& block_weights) {
+    decomposition_ = decompose(mesh_, Ranks::size(), Ranks::rank(), tableau_of(sc_.numerics.time_integrator).stages, block_weights);
+    exchange_ = Ranks::exchange(decomposition_);
+    solver_.set_decomposition(decomposition_, *exchange_);
+    owned_by_.assign(Ranks::size(), {});
+    for (int c = 0; c < mesh_.n_cells; ++c) owned_by_[decomposition_.owner_of_cell(c)].push_back(c);
+  }
+
+  // Distributed: the blocks partitioned again by the cells the last step computed (a block's
+  // weight: 1 + its active cells), once every rank holds every cell's state and peaks. The
+  // results do not depend on the partition: the same bits.
+  void repartition() {
+    constexpr int B = Solver<Model>::block_cells, NC = Model::n_cons, NK = FieldRecorder<Model>::n_peaks;
+    const int n = mesh_.n_cells;
+    std::vector<int> weights((n + B - 1) / B, 0);
+    for (const int c : solver_.active_cell_list())
+      if (decomposition_.owned[c]) ++weights[c / B];
+    Ranks::sum(weights);
+    for (int& w : weights) ++w;
+    std::vector<double>& mine = gather_send_;
+    mine.resize(decomposition_.owned_cells.size() * (NC + NK));
+    double* out = mine.data();
+    for (const int c : decomposition_.owned_cells) {
+      for (int v = 0; v < NC; ++v) out[v] = solver_.cons(v)[c];
+      recorder_.peaks(c, out + NC);
+      out += NC + NK;
+    }
+    Ranks::allgather(mine, gathered_cells_);
+    double* U[NC];
+    for (int v = 0; v < NC; ++v) U[v] = solver_.mutable_cons(v);
+    for (int r = 0; r < Ranks::size(); ++r) {
+      if (r == Ranks::rank()) continue;
+      const double* in = gathered_cells_.begin(r);
+      for (const int c : owned_by_[r]) {
+        for (int v = 0; v < NC; ++v) U[v][c] = in[v];
+        recorder_.set_peaks(c, in + NC);
+        in += NC + NK;
+      }
+    }
+    partition(weights);
+    gathered_ = untrimmed_ = true;
+    last_repartition_ = solver_.steps;
+    ++sum_.repartitions;
   }
 
   // Distributed: every rank's block sums on the root, in block order (the serial run's order:
@@ -710,6 +758,8 @@ class Run {
   bool gathered_ = true;                    // the root holds every cell's current state (gather)
   bool untrimmed_ = true;                   // this rank holds cells out of its region (trim)
   long active_total_ = 0;                   // the step's active cells over the ranks
+  double imbalance_ = 1.0;                  // the most active cells a rank owns over the mean
+  long last_repartition_ = 0;               // the step of the last partition
   std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
   std::vector<int> owned_blocks_;
   std::vector<std::pair<std::size_t, int>> crest_exits_;  // the obstacles' crest exits, in order

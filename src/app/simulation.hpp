@@ -17,6 +17,10 @@ struct RunOptions {
   int threads = 0;               // 0: OpenMP's default
   bool quiet = false;
   long stop_after_steps = -1;    // for tests: behave as if interrupted after this many steps
+  // distributed: partition the blocks again by the active cells when the busiest rank owns more
+  // than this many times the mean of them (0: never), at most every repartition_steps steps
+  double repartition_imbalance = 1.25;
+  long repartition_steps = 50;
 };
 
 struct RunSummary {
@@ -31,6 +35,8 @@ struct RunSummary {
   double mass_initial = 0, mass_final = 0, mass_outflow = 0;
   double relative_mass_error = 0;  // (final + outflow - initial) / initial
   int outputs_written = 0;
+  int repartitions = 0;          // distributed: how often the blocks were partitioned again
+  double repartition_seconds = 0;
   bool interrupted = false;      // SIGINT or SIGTERM: checkpoint written, exit code 130
   std::string checkpoint;        // the last checkpoint written
   PhaseTimes phases;

@@ -132,9 +132,19 @@ void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
   MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.values.data(), counts.data(), all.offsets.data(), MPI_DOUBLE, 0,
               MPI_COMM_WORLD);
 }
-void Ranks::abort(int code) {
-  if (started) MPI_Abort(MPI_COMM_WORLD, code);
-  std::exit(code);
+void Ranks::allgather(const std::vector<double>& mine, Gathered& all) {
+  if (!started) return gather(mine, all);
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(world_size);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  all.offsets.assign(world_size + 1, 0);
+  for (int r = 0; r < world_size; ++r) all.offsets[r + 1] = all.offsets[r] + counts[r];
+  all.values.resize(all.offsets[world_size]);
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.values.data(), counts.data(), all.offsets.data(), MPI_DOUBLE,
+                 MPI_COMM_WORLD);
+}
+void Ranks::sum(std::vector<int>& values) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
 }
 std::unique_ptr<RankExchange> Ranks::exchange(const Decomposition& decomposition) {
   return std::make_unique<MpiExchange>(decomposition);
@@ -157,7 +167,8 @@ void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
   all.values = mine;
   all.offsets = {0, static_cast<int>(mine.size())};
 }
-void Ranks::abort(int code) { std::exit(code); }
+void Ranks::allgather(const std::vector<double>& mine, Gathered& all) { gather(mine, all); }
+void Ranks::sum(std::vector<int>&) {}
 std::unique_ptr<RankExchange> Ranks::exchange(const Decomposition&) {
   throw std::logic_error("Ranks::exchange: this build has no MPI");
 }

@@ -38,8 +38,10 @@ class Ranks {
     const double* end(int r) const { return values.data() + offsets[r + 1]; }
   };
   static void gather(const std::vector<double>& mine, Gathered& all);
-  // Ends every rank with this exit code (a rank that cannot go on while others wait).
-  [[noreturn]] static void abort(int code);
+  // The same on every rank.
+  static void allgather(const std::vector<double>& mine, Gathered& all);
+  // Each entry summed over the ranks.
+  static void sum(std::vector<int>& values);
 
   // The solver's exchanges for this rank's part of a decomposition.
   static std::unique_ptr<RankExchange> exchange(const Decomposition& decomposition);

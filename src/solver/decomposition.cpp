@@ -16,12 +16,14 @@ constexpr int B = ActiveSet::block_cells;
 
 int Decomposition::owner_of_cell(int c) const { return block_owner[c / B]; }
 
-std::vector<int> partition_blocks(const Mesh& mesh, int ranks) {
+std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector<int>& block_weights) {
   const int n = mesh.n_cells, n_blocks = (n + B - 1) / B;
   if (ranks < 1 || ranks > n_blocks)
     throw std::invalid_argument("more ranks (" + std::to_string(ranks) + ") than blocks of " + std::to_string(B) +
                                 " cells (" + std::to_string(n_blocks) + ") in the mesh " + mesh.source);
   std::vector<int> owner(n_blocks, 0);
+  if (!block_weights.empty() && static_cast<int>(block_weights.size()) != n_blocks)
+    throw std::invalid_argument("partition_blocks: one weight per block expected");
   if (ranks == 1) return owner;
   // the blocks' graph: two blocks adjacent where a cell of one borders a cell of the other
   std::vector<std::vector<idx_t>> adjacent(n_blocks);
@@ -43,7 +45,7 @@ std::vector<int> partition_blocks(const Mesh& mesh, int ranks) {
       i = j;
     }
     xadj[b + 1] = static_cast<idx_t>(adjncy.size());
-    vwgt[b] = std::min(n, (b + 1) * B) - b * B;
+    vwgt[b] = block_weights.empty() ? std::min(n, (b + 1) * B) - b * B : block_weights[b];
   }
   idx_t nv = n_blocks, ncon = 1, np = ranks, objval = 0;
   idx_t options[METIS_NOPTIONS];
@@ -76,12 +78,12 @@ void rings_from(const Mesh& mesh, std::vector<int>& ring, int depth) {
 
 }  // namespace
 
-Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages) {
+Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights) {
   Decomposition d;
   d.rank = rank;
   d.ranks = ranks;
   d.halo_depth = halo_depth_for(stages);
-  d.block_owner = partition_blocks(mesh, ranks);
+  d.block_owner = partition_blocks(mesh, ranks, block_weights);
   const int n = mesh.n_cells;
   // per rank, its region's rings (only this rank's and, for the lists, each other rank's)
   auto region_rings = [&](int q) {

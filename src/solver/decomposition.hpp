@@ -38,10 +38,11 @@ struct Decomposition {
 inline int halo_depth_for(int stages) { return 3 + 3 * stages; }
 inline int seed_depth_for(int stages) { return 3 + stages; }
 
-// Rank `rank` of `ranks`. Deterministic for a mesh and rank count (METIS seeded).
-Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages);
+// Rank `rank` of `ranks`. Deterministic for a mesh, rank count and weights (METIS seeded).
+// block_weights: per block, its expected cost (empty: its cells).
+Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights = {});
 
 // The owner of every block (the first part of decompose(): the same on every rank).
-std::vector<int> partition_blocks(const Mesh& mesh, int ranks);
+std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector<int>& block_weights = {});
 
 }  // namespace granfv

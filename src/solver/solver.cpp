@@ -465,13 +465,14 @@ void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankEx
   exchange_ = &exchange;
   const auto& owned = decomposition.owned;
   // the step: from the edges of owned cells only (every edge is some rank's); the frozen films'
-  // bound: from owned cells only
+  // bound: from owned cells only (from the whole mesh's, kept at the first call: a later call
+  // repartitions)
+  if (all_cfl_radius_.empty()) all_cfl_radius_ = edge_cfl_radius_, all_film_dt_bound_ = film_dt_bound_;
   for (int e = 0; e < mesh_.n_edges; ++e) {
     const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
-    if (!owned[l] && !(r >= 0 && owned[r])) edge_cfl_radius_[e] = INFINITY;
+    edge_cfl_radius_[e] = !owned[l] && !(r >= 0 && owned[r]) ? INFINITY : all_cfl_radius_[e];
   }
-  for (int c = 0; c < mesh_.n_cells; ++c)
-    if (!owned[c]) film_dt_bound_[c] = INFINITY;
+  for (int c = 0; c < mesh_.n_cells; ++c) film_dt_bound_[c] = owned[c] ? all_film_dt_bound_[c] : INFINITY;
   active_.restrict_seeds(decomposition.seedable);
   seedable_cells_ = static_cast<int>(std::count(decomposition.seedable.begin(), decomposition.seedable.end(), 1));
   all_seedable_live_ = false;

@@ -113,7 +113,8 @@ class Solver {
   // owned cells and their ghosts), receives the ghosts' states from their owners at every stage,
   // and takes the step, the choice to unfreeze and any failure over all ranks, so that its owned
   // cells get the serial run's bits. The arrays stay the whole mesh's; cells outside the region
-  // are never read for an owned cell. Both must outlive the solver.
+  // are never read for an owned cell. Both must outlive the solver (or the next call, which
+  // repartitions: every cell of the new region must then hold its current state).
   void set_decomposition(const Decomposition& decomposition, RankExchange& exchange);
   const Decomposition* decomposition() const { return decomposition_; }
 
@@ -253,6 +254,7 @@ class Solver {
   void receive_halo(int stage);      // the ghosts' states of this stage from their owners
   double stage_outflow_distributed(double dt);  // stage_outflow's sum, over the owners' edges
   // the lowest owned cell whose stored state is bad (negative: none) and its diagnosis
+  std::vector<double> all_cfl_radius_, all_film_dt_bound_;  // the whole mesh's (set_decomposition)
   int seedable_cells_ = 0;           // Decomposition::seedable's count
   bool all_seedable_live_ = false;   // the last active set was built with every such cell live
   long bad_cell_ = -1;

@@ -3,9 +3,10 @@
 # chute_wedge_wet, shortened and coarsened, on 1, 2, 3 and 4 ranks (oversubscribed on this
 # 2-core machine) against the plain run: the final checkpoint, the last VTU, the maps, the
 # diagnostics, loads and summaries byte for byte.
-# A 3-rank checkpoint continues on 2 ranks to the serial run's bits. A run that breaks down ends
-# every rank with exit 3 and one diagnosis, the serial one; SIGTERM to the ranks gives a
-# checkpoint and exit 130.
+# They repartition as the flow moves; the static partition and 2 ranks of 2 OpenMP threads give
+# the serial bits too; a 3-rank checkpoint continues on 2 ranks to the serial run's bits. A run
+# that breaks down ends every rank with exit 3 and one diagnosis, the serial one; SIGTERM to the
+# ranks gives a checkpoint and exit 130.
 # Usage: test_mpi.sh GRANFV SOURCE_DIR
 set -u
 granfv=$1
@@ -18,7 +19,8 @@ failed=0
 passed=0
 ok() { passed=$((passed + 1)); }
 no() { failed=$((failed + 1)); echo "FAIL $*"; }
-coarse=(--threads 1 --set mesh.parameters.size_far=0.024 --set time.output_interval=0.05)
+shorter=(--set mesh.parameters.size_far=0.024 --set time.output_interval=0.05)
+coarse=(--threads 1 "${shorter[@]}")
 
 same_run() {  # NAME DIR_A DIR_B: the final checkpoint and the last VTU the same bytes
   local last
@@ -46,6 +48,20 @@ for scene in chute_dam_dry:0.3 chute_wedge_wet:0.15; do
     done
   done
 done
+
+# the static partition (the others repartition by the active cells as the flow moves)
+"${mpirun[@]}" -n 3 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --repartition 0 \
+  --set time.end=0.3 --set "time.output_times=[0.3]" --out "$work/static" > "$work/static.log" 2>&1
+code=$?
+if [ $code -eq 0 ] && same_run chute_dam_dry "$work/chute_dam_dry.serial" "$work/static" &&
+  grep -q "partitioned again 0 times" "$work/static.log"; then ok; else no "3 ranks, static (exit $code): $(tail -3 "$work/static.log")"; fi
+grep -q "partitioned again [1-9]" "$work/chute_dam_dry.3.log" && ok || no "3 ranks never repartitioned: $(tail -3 "$work/chute_dam_dry.3.log")"
+
+# OpenMP threads inside the ranks: 2 ranks of 2 threads (passive waiting: 4 threads on 2 cores)
+"${mpirun[@]}" -n 2 -x OMP_NUM_THREADS=2 -x OMP_WAIT_POLICY=passive "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet \
+  "${shorter[@]}" --threads 2 --set time.end=0.3 --set "time.output_times=[0.3]" --out "$work/threads" > "$work/threads.log" 2>&1
+code=$?
+if [ $code -eq 0 ] && same_run chute_dam_dry "$work/chute_dam_dry.serial" "$work/threads"; then ok; else no "2 ranks of 2 threads (exit $code): not the serial bits: $(tail -3 "$work/threads.log")"; fi
 
 # fully wet, with outflow (the outflow's sum over the ranks' edges): a dam break onto a layer
 sed -e "s|../../geo/|$src/geo/|" -e 's/^depth_right = 0.0/depth_right = 0.02/' -e 's/^end = 0.8/end = 0.4/' \

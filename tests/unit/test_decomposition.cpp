@@ -70,3 +70,18 @@ TEST(Decomposition, MoreRanksThanBlocksIsRefused) {
   const int blocks = (m.n_cells + ActiveSet::block_cells - 1) / ActiveSet::block_cells;
   EXPECT_THROW(decompose(m, blocks + 1, 0, 2), std::invalid_argument);
 }
+
+TEST(Decomposition, WeightedBlocksBalanceTheirWeights) {
+  // the blocks of the left half weigh 40 times the others' (a flow there): each of two ranks
+  // gets about half the weight, not half the blocks
+  const Mesh m = test::rectangle(0, 2, 0, 1, 0.02);
+  const int blocks = (m.n_cells + ActiveSet::block_cells - 1) / ActiveSet::block_cells;
+  std::vector<int> weights(blocks);
+  for (int b = 0; b < blocks; ++b) weights[b] = m.centroid_x[b * ActiveSet::block_cells] < 1.0 ? 40 : 1;
+  const std::vector<int> owner = partition_blocks(m, 2, weights);
+  long load[2] = {0, 0}, count[2] = {0, 0};
+  for (int b = 0; b < blocks; ++b) load[owner[b]] += weights[b], ++count[owner[b]];
+  EXPECT_NEAR(static_cast<double>(load[0]) / load[1], 1.0, 0.1);
+  EXPECT_GT(std::max(count[0], count[1]), 1.5 * std::min(count[0], count[1])) << "the light blocks go to one rank";
+  EXPECT_THROW(partition_blocks(m, 2, std::vector<int>(blocks - 1, 1)), std::invalid_argument);
+}
