@@ -18,18 +18,23 @@ bool started = false;
 int world_rank = 0, world_size = 1;
 
 // The decomposition's exchanges over MPI: per stage, each peer's cells packed in their
-// (ascending) order, non-blocking sends and receives, then the received ones unpacked.
+// (ascending) order, non-blocking sends and receives.
 class MpiExchange final : public RankExchange {
  public:
-  explicit MpiExchange(const Decomposition& d) : d_(d), send_(d.peers.size()), recv_(d.peers.size()) {}
+  explicit MpiExchange(const Decomposition& d) : d_(d), send_(d.peers.size()) {}
 
-  void exchange(double* U, int components, int n) override {
+  void exchange(const double* U, int components, int n, std::vector<double>& received) override {
     const std::size_t np = d_.peers.size();
     std::vector<MPI_Request> requests(2 * np);
+    std::size_t total = 0;
+    for (const auto& peer : d_.peers) total += peer.recv.size();
+    received.resize(total * components);
+    std::size_t at = 0;
     for (std::size_t p = 0; p < np; ++p) {
       const auto& peer = d_.peers[p];
-      recv_[p].resize(peer.recv.size() * components);
-      MPI_Irecv(recv_[p].data(), static_cast<int>(recv_[p].size()), MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests[p]);
+      const int count = static_cast<int>(peer.recv.size()) * components;
+      MPI_Irecv(received.data() + at, count, MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests[p]);
+      at += count;
     }
     for (std::size_t p = 0; p < np; ++p) {
       const auto& peer = d_.peers[p];
@@ -41,11 +46,6 @@ class MpiExchange final : public RankExchange {
       MPI_Isend(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests[np + p]);
     }
     MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
-    for (std::size_t p = 0; p < np; ++p) {
-      std::size_t k = 0;
-      for (int c : d_.peers[p].recv)
-        for (int v = 0; v < components; ++v) U[static_cast<std::size_t>(v) * n + c] = recv_[p][k++];
-    }
   }
   void min(double* values, int count) override {
     MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
@@ -64,7 +64,7 @@ class MpiExchange final : public RankExchange {
 
  private:
   const Decomposition& d_;
-  std::vector<std::vector<double>> send_, recv_;
+  std::vector<std::vector<double>> send_;
 };
 
 }  // namespace

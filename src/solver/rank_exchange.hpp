@@ -2,15 +2,17 @@
 // the solver calls it; parallel/mpi_ranks.cpp implements it over MPI.
 #pragma once
 #include <string>
+#include <vector>
 
 namespace granfv {
 
 class RankExchange {
  public:
   virtual ~RankExchange() = default;
-  // The cells this rank receives (Decomposition::Peer::recv) get their owners' values of the
-  // state U (components arrays of n cells), in exchange for the cells it sends.
-  virtual void exchange(double* U, int components, int n) = 0;
+  // The owners' values of the state U (components arrays of n cells) of the cells this rank
+  // receives (Decomposition::Peer::recv), peer by peer, cell by cell, into received; in exchange
+  // for the cells it sends.
+  virtual void exchange(const double* U, int components, int n, std::vector<double>& received) = 0;
   // Each of count values becomes its minimum over the ranks.
   virtual void min(double* values, int count) = 0;
   // Each of count values becomes its sum over the ranks, where at most one rank holds an entry

@@ -487,17 +487,26 @@ template <FlowModel Model>
 void Solver<Model>::receive_halo(int stage) {
   const int n = mesh_.n_cells;
   if (!primitives_current_) compute_primitives(U_.data());  // the start of a run or after a change from outside
-  exchange_->exchange(U_.data(), NC, n);
-  // the received cells' records; at the step's start also their start state
+  exchange_->exchange(U_.data(), NC, n, received_);
+  // the received states; at the step's start also the step's start state. A cell's record is
+  // made again only where its state changed (this rank's own update of a ghost, or the last
+  // exchange, may have given it these bits already: then its record is theirs)
+  const double* in = received_.data();
   for (const auto& peer : decomposition_->peers)
     for (const int c : peer.recv) {
-      double Uc[NC];
-      load<NC>(U_.data(), c, n, Uc);
-      if (stage == 0)
-        for (int v = 0; v < NC; ++v) U0_[static_cast<std::size_t>(v) * n + c] = Uc[v];
-      double* record = &cell_[static_cast<std::size_t>(c) * NS];
-      cell_primitives(c, Uc, record);
-      std::copy_n(record, NS, &next_[static_cast<std::size_t>(c) * NS]);
+      bool same = true;
+      for (int v = 0; v < NC; ++v) {
+        double& u = U_[static_cast<std::size_t>(v) * n + c];
+        same = same && std::memcmp(&u, &in[v], sizeof(double)) == 0;
+        u = in[v];
+        if (stage == 0) U0_[static_cast<std::size_t>(v) * n + c] = in[v];
+      }
+      if (!same) {
+        double* record = &cell_[static_cast<std::size_t>(c) * NS];
+        cell_primitives(c, in, record);
+        std::copy_n(record, NS, &next_[static_cast<std::size_t>(c) * NS]);
+      }
+      in += NC;
     }
 }
 

@@ -250,6 +250,7 @@ class Solver {
   double gate_opening_ = 0.0;
   const Decomposition* decomposition_ = nullptr;
   RankExchange* exchange_ = nullptr;
+  std::vector<double> received_;      // receive_halo's: the received cells' states
   std::vector<double> outflow_parts_;  // per boundary edge: the two factors of its part of the stage's outflow
   void receive_halo(int stage);      // the ghosts' states of this stage from their owners
   double stage_outflow_distributed(double dt);  // stage_outflow's sum, over the owners' edges
