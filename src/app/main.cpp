@@ -586,8 +586,9 @@ int run_command(int argc, char** argv) {
                   s.solver_seconds, s.output_seconds, s.check_seconds,
                   s.wall_seconds - s.solver_seconds - s.output_seconds - s.check_seconds);
       if (Ranks::distributed())
-        std::printf("distributed: %d ranks, the blocks partitioned again %d times (%.2f s)\n", Ranks::size(), s.repartitions,
-                    s.repartition_seconds);
+        std::printf("distributed: %d ranks, the blocks partitioned again %d times (%.2f s), load imbalance %.3f (the busiest "
+                    "rank's active cell-steps over the mean)\n",
+                    Ranks::size(), s.repartitions, s.repartition_seconds, s.load_imbalance);
       std::printf("wrote %d VTU files; open in ParaView: %s\n", s.outputs_written, s.pvd.c_str());
       std::printf("hazard maps: %s\n", s.maps.c_str());
       if (!s.obstacles.empty()) std::printf("obstacles: loads per step in %s_loads.csv, summary in %s\n",

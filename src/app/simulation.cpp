@@ -171,7 +171,9 @@ class Run {
     sum_.cell_steps = solver_.steps - steps_at_start > 0 ? (solver_.steps - steps_at_start) * mesh_.n_cells : 0;
     sum_.active_cell_steps = solver_.active_cell_steps - active_at_start;
     sum_.solver_seconds = solver_.times.total();
-    if (dist_) {  // every rank's computed cells (ghosts counted where two compute them); the slowest's time
+    if (dist_) {
+      sum_.load_imbalance = busiest_active_steps_ * Ranks::size() / std::max(1.0, owned_active_steps_);
+      // every rank's computed cells (ghosts counted where two compute them); the slowest's time
       sum_.active_cell_steps = Ranks::sum(sum_.active_cell_steps);
       sum_.solver_seconds = Ranks::max(sum_.solver_seconds);
     }
@@ -446,7 +448,10 @@ class Run {
     }
     if (dist_) {
       active_total_ = Ranks::sum(owned_active);
-      imbalance_ = Ranks::max(static_cast<double>(owned_active)) * Ranks::size() / std::max(1.0, static_cast<double>(active_total_));
+      const double busiest = Ranks::max(static_cast<double>(owned_active));
+      imbalance_ = busiest * Ranks::size() / std::max(1.0, static_cast<double>(active_total_));
+      busiest_active_steps_ += busiest;
+      owned_active_steps_ += static_cast<double>(active_total_);
     }
   }
 
@@ -760,6 +765,7 @@ class Run {
   long active_total_ = 0;                   // the step's active cells over the ranks
   double imbalance_ = 1.0;                  // the most active cells a rank owns over the mean
   long last_repartition_ = 0;               // the step of the last partition
+  double busiest_active_steps_ = 0, owned_active_steps_ = 0;  // summed over the steps: the busiest rank's, all
   std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
   std::vector<int> owned_blocks_;
   std::vector<std::pair<std::size_t, int>> crest_exits_;  // the obstacles' crest exits, in order

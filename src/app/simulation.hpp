@@ -19,7 +19,7 @@ struct RunOptions {
   long stop_after_steps = -1;    // for tests: behave as if interrupted after this many steps
   // distributed: partition the blocks again by the active cells when the busiest rank owns more
   // than this many times the mean of them (0: never), at most every repartition_steps steps
-  double repartition_imbalance = 1.25;
+  double repartition_imbalance = 1.1;
   long repartition_steps = 50;
 };
 
@@ -37,6 +37,9 @@ struct RunSummary {
   int outputs_written = 0;
   int repartitions = 0;          // distributed: how often the blocks were partitioned again
   double repartition_seconds = 0;
+  // distributed: the busiest rank's owned active cells over the mean, summed over the steps
+  // (1: balanced; what the slowest rank's share of the work costs the run)
+  double load_imbalance = 1.0;
   bool interrupted = false;      // SIGINT or SIGTERM: checkpoint written, exit code 130
   std::string checkpoint;        // the last checkpoint written
   PhaseTimes phases;
