@@ -240,32 +240,36 @@ class Run {
   void gather() {
     if (!dist_ || gathered_) return;
     gathered_ = true;
-    constexpr int NC = Model::n_cons, NK = FieldRecorder<Model>::n_peaks;
-    std::vector<double>& mine = gather_send_;
-    mine.clear();
-    if (!root_) {
-      mine.resize(decomposition_.owned_cells.size() * (NC + NK));
-      double* out = mine.data();
-      for (const int c : decomposition_.owned_cells) {
-        for (int v = 0; v < NC; ++v) out[v] = solver_.cons(v)[c];
-        recorder_.peaks(c, out + NC);
-        out += NC + NK;
-      }
-    }
-    Ranks::gather(mine, gathered_cells_);
+    gather_send_.clear();
+    if (!root_) pack_owned_cells(gather_send_);
+    Ranks::gather(gather_send_, gathered_cells_);
     if (!root_) return;
-    double* U[NC];
-    for (int v = 0; v < NC; ++v) U[v] = solver_.mutable_cons(v);
-    for (int r = 1; r < Ranks::size(); ++r) {
-      const double* in = gathered_cells_.begin(r);
-      for (const int c : owned_by_[r]) {
-        for (int v = 0; v < NC; ++v) U[v][c] = in[v];
-        recorder_.set_peaks(c, in + NC);
-        in += NC + NK;
-      }
-    }
+    for (int r = 1; r < Ranks::size(); ++r) unpack_cells(r);
     untrimmed_ = true;
   }
+  // This rank's owned cells' states and peaks, cell by cell; rank r's into the solver and the
+  // recorder from gathered_cells_ (gather, repartition).
+  static constexpr int cell_width = Model::n_cons + FieldRecorder<Model>::n_peaks;
+  void pack_owned_cells(std::vector<double>& out) const {
+    out.resize(decomposition_.owned_cells.size() * cell_width);
+    double* at = out.data();
+    for (const int c : decomposition_.owned_cells) {
+      for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_.cons(v)[c];
+      recorder_.peaks(c, at + Model::n_cons);
+      at += cell_width;
+    }
+  }
+  void unpack_cells(int r) {
+    double* U[Model::n_cons];
+    for (int v = 0; v < Model::n_cons; ++v) U[v] = solver_.mutable_cons(v);
+    const double* in = gathered_cells_.begin(r);
+    for (const int c : owned_by_[r]) {
+      for (int v = 0; v < Model::n_cons; ++v) U[v][c] = in[v];
+      recorder_.set_peaks(c, in + Model::n_cons);
+      in += cell_width;
+    }
+  }
+
   // Distributed: the cells out of this rank's region emptied (never read for an owned cell; so
   // they hold no material for the active set to look at).
   void trim() {
@@ -505,33 +509,17 @@ class Run {
   // weight: 1 + its active cells), once every rank holds every cell's state and peaks. The
   // results do not depend on the partition: the same bits.
   void repartition() {
-    constexpr int B = Solver<Model>::block_cells, NC = Model::n_cons, NK = FieldRecorder<Model>::n_peaks;
+    constexpr int B = Solver<Model>::block_cells;
     const int n = mesh_.n_cells;
     std::vector<int> weights((n + B - 1) / B, 0);
     for (const int c : solver_.active_cell_list())
       if (decomposition_.owned[c]) ++weights[c / B];
     Ranks::sum(weights);
     for (int& w : weights) ++w;
-    std::vector<double>& mine = gather_send_;
-    mine.resize(decomposition_.owned_cells.size() * (NC + NK));
-    double* out = mine.data();
-    for (const int c : decomposition_.owned_cells) {
-      for (int v = 0; v < NC; ++v) out[v] = solver_.cons(v)[c];
-      recorder_.peaks(c, out + NC);
-      out += NC + NK;
-    }
-    Ranks::allgather(mine, gathered_cells_);
-    double* U[NC];
-    for (int v = 0; v < NC; ++v) U[v] = solver_.mutable_cons(v);
-    for (int r = 0; r < Ranks::size(); ++r) {
-      if (r == Ranks::rank()) continue;
-      const double* in = gathered_cells_.begin(r);
-      for (const int c : owned_by_[r]) {
-        for (int v = 0; v < NC; ++v) U[v][c] = in[v];
-        recorder_.set_peaks(c, in + NC);
-        in += NC + NK;
-      }
-    }
+    pack_owned_cells(gather_send_);
+    Ranks::allgather(gather_send_, gathered_cells_);
+    for (int r = 0; r < Ranks::size(); ++r)
+      if (r != Ranks::rank()) unpack_cells(r);
     partition(weights);
     gathered_ = untrimmed_ = true;
     last_repartition_ = solver_.steps;

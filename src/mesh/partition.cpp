@@ -9,33 +9,41 @@
 
 namespace granfv {
 
+std::vector<int> partition_graph(const std::vector<int>& offsets, const std::vector<int>& adjacency,
+                                 const std::vector<int>& vertex_weights, const std::vector<int>& edge_weights, int parts) {
+  const int n = static_cast<int>(offsets.size()) - 1;
+  std::vector<int> part(n, 0);
+  if (parts <= 1) return part;
+  std::vector<idx_t> xadj(offsets.begin(), offsets.end()), adjncy(adjacency.begin(), adjacency.end());
+  std::vector<idx_t> vwgt(vertex_weights.begin(), vertex_weights.end()), adjwgt(edge_weights.begin(), edge_weights.end());
+  idx_t nv = n, ncon = 1, np = parts, objval = 0;
+  idx_t options[METIS_NOPTIONS];
+  METIS_SetDefaultOptions(options);
+  options[METIS_OPTION_SEED] = 1;
+  options[METIS_OPTION_NUMBERING] = 0;
+  std::vector<idx_t> result(n);
+  const int status = METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.empty() ? nullptr : vwgt.data(), nullptr,
+                                         adjwgt.empty() ? nullptr : adjwgt.data(), &np, nullptr, nullptr, options, &objval,
+                                         result.data());
+  if (status != METIS_OK) throw std::runtime_error("METIS_PartGraphKway failed (status " + std::to_string(status) + ")");
+  for (int v = 0; v < n; ++v) part[v] = static_cast<int>(result[v]);
+  return part;
+}
+
 Partition partition_mesh(const Mesh& mesh, int parts, const std::vector<int>& weights) {
   const int n = mesh.n_cells;
   if (parts < 1 || parts > n) throw std::invalid_argument("partition_mesh: parts must lie in [1, cells]");
   Partition p;
   p.parts = parts;
-  p.part.assign(n, 0);
   // the dual graph in CSR: a cell's neighbours across its edges
-  std::vector<idx_t> xadj(n + 1, 0), adjncy;
+  std::vector<int> xadj(n + 1, 0), adjncy;
   adjncy.reserve(3 * static_cast<std::size_t>(n));
   for (int c = 0; c < n; ++c) {
     for (int nb : mesh.cell_neighbors[c])
       if (nb >= 0) adjncy.push_back(nb);
-    xadj[c + 1] = static_cast<idx_t>(adjncy.size());
+    xadj[c + 1] = static_cast<int>(adjncy.size());
   }
-  std::vector<idx_t> vwgt(weights.begin(), weights.end());
-  if (parts > 1) {
-    idx_t nv = n, ncon = 1, np = parts, objval = 0;
-    idx_t options[METIS_NOPTIONS];
-    METIS_SetDefaultOptions(options);
-    options[METIS_OPTION_SEED] = 1;
-    options[METIS_OPTION_NUMBERING] = 0;
-    std::vector<idx_t> result(n);
-    const int status = METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.empty() ? nullptr : vwgt.data(), nullptr,
-                                           nullptr, &np, nullptr, nullptr, options, &objval, result.data());
-    if (status != METIS_OK) throw std::runtime_error("METIS_PartGraphKway failed (status " + std::to_string(status) + ")");
-    for (int c = 0; c < n; ++c) p.part[c] = static_cast<int>(result[c]);
-  }
+  p.part = partition_graph(xadj, adjncy, weights, {}, parts);
   // the quality figures
   std::vector<double> load(parts, 0.0);
   for (int c = 0; c < n; ++c) load[p.part[c]] += weights.empty() ? 1.0 : weights[c];

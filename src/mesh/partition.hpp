@@ -20,6 +20,12 @@ struct Partition {
   double imbalance = 1.0;       // the largest part's weight over the mean
 };
 
+// METIS_PartGraphKway (seeded) of a graph in CSR form (a vertex's neighbours are
+// adjacency[offsets[v] .. offsets[v + 1])), the vertices and edges weighted (empty: all 1):
+// each vertex's part.
+std::vector<int> partition_graph(const std::vector<int>& offsets, const std::vector<int>& adjacency,
+                                 const std::vector<int>& vertex_weights, const std::vector<int>& edge_weights, int parts);
+
 // METIS_PartGraphKway of the dual graph into `parts` (1: every cell in part 0); weights per cell
 // (empty: all 1). Deterministic for a mesh, weights and part count (METIS seeded).
 Partition partition_mesh(const Mesh& mesh, int parts, const std::vector<int>& weights = {});

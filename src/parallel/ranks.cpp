@@ -17,6 +17,13 @@ namespace {
 bool started = false;
 int world_rank = 0, world_size = 1;
 
+// x over every rank by op
+template <class T>
+T reduce(T x, MPI_Datatype type, MPI_Op op) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, type, op, MPI_COMM_WORLD);
+  return x;
+}
+
 // The decomposition's exchanges over MPI: per stage, each peer's cells packed in their
 // (ascending) order, non-blocking sends and receives.
 class MpiExchange final : public RankExchange {
@@ -84,29 +91,10 @@ void Ranks::stop() {
 }
 int Ranks::rank() { return world_rank; }
 int Ranks::size() { return world_size; }
-void Ranks::barrier() {
-  if (started) MPI_Barrier(MPI_COMM_WORLD);
-}
-double Ranks::min(double x) {
-  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-  return x;
-}
-double Ranks::max(double x) {
-  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  return x;
-}
-long Ranks::min(long x) {
-  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
-  return x;
-}
-long Ranks::sum(long x) {
-  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-  return x;
-}
-int Ranks::max(int x) {
-  if (started) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  return x;
-}
+double Ranks::max(double x) { return reduce(x, MPI_DOUBLE, MPI_MAX); }
+long Ranks::min(long x) { return reduce(x, MPI_LONG, MPI_MIN); }
+long Ranks::sum(long x) { return reduce(x, MPI_LONG, MPI_SUM); }
+int Ranks::max(int x) { return reduce(x, MPI_INT, MPI_MAX); }
 std::string Ranks::broadcast(const std::string& text, int from) {
   if (!started) return text;
   long length = static_cast<long>(text.size());
@@ -156,8 +144,6 @@ void Ranks::start(int&, char**&) {}
 void Ranks::stop() {}
 int Ranks::rank() { return 0; }
 int Ranks::size() { return 1; }
-void Ranks::barrier() {}
-double Ranks::min(double x) { return x; }
 double Ranks::max(double x) { return x; }
 long Ranks::min(long x) { return x; }
 int Ranks::max(int x) { return x; }

@@ -21,8 +21,6 @@ class Ranks {
   static bool root() { return rank() == 0; }
   static bool distributed() { return size() > 1; }
 
-  static void barrier();
-  static double min(double x);
   static double max(double x);
   static long min(long x);
   static int max(int x);

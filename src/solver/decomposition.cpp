@@ -1,11 +1,10 @@
 #include "solver/decomposition.hpp"
 
-#include <metis.h>
-
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 
+#include "mesh/partition.hpp"
 #include "solver/active_set.hpp"
 
 namespace granfv {
@@ -26,14 +25,14 @@ std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector
     throw std::invalid_argument("partition_blocks: one weight per block expected");
   if (ranks == 1) return owner;
   // the blocks' graph: two blocks adjacent where a cell of one borders a cell of the other
-  std::vector<std::vector<idx_t>> adjacent(n_blocks);
+  std::vector<std::vector<int>> adjacent(n_blocks);
   for (int e = 0; e < mesh.n_edges; ++e) {
     const int l = mesh.edge_cells[e][0], r = mesh.edge_cells[e][1];
     if (r < 0 || l / B == r / B) continue;
     adjacent[l / B].push_back(r / B);
     adjacent[r / B].push_back(l / B);
   }
-  std::vector<idx_t> xadj(n_blocks + 1, 0), adjncy, adjwgt, vwgt(n_blocks);
+  std::vector<int> xadj(n_blocks + 1, 0), adjncy, adjwgt, vwgt(n_blocks);
   for (int b = 0; b < n_blocks; ++b) {
     auto& a = adjacent[b];
     std::sort(a.begin(), a.end());
@@ -41,22 +40,13 @@ std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector
       std::size_t j = i;
       while (j < a.size() && a[j] == a[i]) ++j;
       adjncy.push_back(a[i]);
-      adjwgt.push_back(static_cast<idx_t>(j - i));
+      adjwgt.push_back(static_cast<int>(j - i));
       i = j;
     }
-    xadj[b + 1] = static_cast<idx_t>(adjncy.size());
+    xadj[b + 1] = static_cast<int>(adjncy.size());
     vwgt[b] = block_weights.empty() ? std::min(n, (b + 1) * B) - b * B : block_weights[b];
   }
-  idx_t nv = n_blocks, ncon = 1, np = ranks, objval = 0;
-  idx_t options[METIS_NOPTIONS];
-  METIS_SetDefaultOptions(options);
-  options[METIS_OPTION_SEED] = 1;
-  options[METIS_OPTION_NUMBERING] = 0;
-  std::vector<idx_t> result(n_blocks);
-  const int status = METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr, adjwgt.data(), &np,
-                                         nullptr, nullptr, options, &objval, result.data());
-  if (status != METIS_OK) throw std::runtime_error("METIS_PartGraphKway failed (status " + std::to_string(status) + ")");
-  for (int b = 0; b < n_blocks; ++b) owner[b] = static_cast<int>(result[b]);
+  owner = partition_graph(xadj, adjncy, vwgt, adjwgt, ranks);
   return owner;
 }
 
