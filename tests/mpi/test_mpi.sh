@@ -6,7 +6,7 @@
 # They repartition as the flow moves; the static partition and 2 ranks of 2 OpenMP threads give
 # the serial bits too; a 3-rank checkpoint continues on 2 ranks to the serial run's bits. A run
 # that breaks down ends every rank with exit 3 and one diagnosis, the serial one; SIGTERM to the
-# ranks gives a checkpoint and exit 130.
+# ranks gives a checkpoint and exit 130, and to mpirun a checkpoint.
 # Usage: test_mpi.sh GRANFV SOURCE_DIR
 set -u
 granfv=$1
@@ -108,6 +108,19 @@ wait $pid
 code=$?
 [ $code -eq 130 ] && [ -f "$work/term/chute_dam_dry.ckpt" ] && grep -q "continue with --restart" "$work/term.log" && ok ||
   no "SIGTERM on 2 ranks: exit $code: $(cat "$work/term.log")"
+
+# SIGTERM to mpirun itself: forwarded, the same checkpoint (mpirun returns its own code, 1)
+"${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --out "$work/term2" > "$work/term2.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  [ "$(cat "$work/term2/chute_dam_dry_diagnostics.csv" 2> /dev/null | wc -l)" -ge 20 ] && break
+  sleep 0.1
+done
+kill -TERM $pid
+wait $pid
+code=$?
+[ $code -ne 0 ] && [ -f "$work/term2/chute_dam_dry.ckpt" ] && grep -q "continue with --restart" "$work/term2.log" && ok ||
+  no "SIGTERM to mpirun: exit $code: $(cat "$work/term2.log")"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
