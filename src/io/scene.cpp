@@ -214,9 +214,14 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   const std::string ext = std::filesystem::path(mesh_file).extension().string();
   if (ext != ".msh" && ext != ".geo")
     mesh.fail("file", "expected a .msh or .geo file, found \"" + mesh_file + "\" (unknown mesh file extension '" + ext + "')");
-  if (!std::filesystem::exists(sc.mesh_file))
+  // the error_code forms: a path the system refuses (a name too long, say) is an input error too
+  std::error_code status_error;
+  const auto status = std::filesystem::status(sc.mesh_file, status_error);
+  if (status_error && status_error != std::errc::no_such_file_or_directory)
+    mesh.fail("file", "the mesh file \"" + mesh_file + "\" cannot be looked up (" + status_error.message() + ")");
+  if (!std::filesystem::exists(status))
     mesh.fail("file", "the mesh file \"" + mesh_file + "\" (resolved to " + sc.mesh_file + ") does not exist");
-  if (!std::filesystem::is_regular_file(sc.mesh_file))
+  if (!std::filesystem::is_regular_file(status))
     mesh.fail("file", "the mesh file \"" + mesh_file + "\" (resolved to " + sc.mesh_file + ") is not a regular file");
   if (const toml::table* p = mesh.table("parameters")) {
     for (const auto& [key, node] : *p) {

@@ -105,6 +105,9 @@ for i, bad in enumerate(["../escape", "/tmp/abs_escape", "a/b", "", ".hidden", "
 for i, bad in enumerate(["a,b", "", "a b", 'q\\"', "x" * 101, "../p"]):
     s, o = scene_with('name = "p1"', f'name = "{bad}"', f"probe{i}")
     case(f"probe name {bad!r}", run(s, o), 2, "name:", out=o)
+# a mesh file name the system refuses to look up (longer than a file name may be; found by fuzz_scene)
+s, o = scene_with('file = "{MESH}"'.replace("{MESH}", MESH), 'file = "' + "m" * 300 + '.geo"', "mesh_name_too_long")
+case("mesh file name too long", run(s, o), 2, "cannot be looked up", out=o)
 s, o = scene_with('probes = [{ name = "p1", x = 0.3, y = 0.0 }]',
                   'probes = [{ name = "p1", x = 0.3, y = 0.0 }, { name = "p1", x = 0.4, y = 0.0 }]', "probe_dup")
 case("two probes of one name", run(s, o), 2, "earlier probe", out=o)
