@@ -77,7 +77,8 @@ class Solver {
   double boundary_outflow = 0.0;  // total of the first conserved quantity that left through the boundary
   double last_dt = 0.0, last_outflow = 0.0;
   // the integral of the implicit source of the transported fraction (the mixture's dilatancy
-  // source s_s over the area and time): m_s changes by this and by boundary fluxes only
+  // source s_s over the area and time): m_s changes by this and by boundary fluxes only (a
+  // serial run's; a distributed rank's adds the cells it computes, ghosts too)
   double fraction_source = 0.0, last_source = 0.0;
   long active_cell_steps = 0;  // cells computed, summed over steps (the step's active set)
   int active_cells() const { return static_cast<int>(active_.cells().size()); }
