@@ -96,13 +96,17 @@ cmp -s "$work/fail.serial/chute_dam_dry.ckpt" "$work/fail.3/chute_dam_dry.ckpt" 
   cmp -s "$work/fail.serial/chute_dam_dry_last_good.vtu" "$work/fail.3/chute_dam_dry_last_good.vtu" && ok ||
   no "breakdown on 3 ranks: not the serial last good state"
 
+stepping_run() {  # DIR: a 2-rank run writing there, in the background (pid), once it has taken 20 steps
+  "${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --out "$1" > "$1.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 600); do
+    [ "$(cat "$1/chute_dam_dry_diagnostics.csv" 2> /dev/null | wc -l)" -ge 20 ] && break
+    sleep 0.1
+  done
+}
+
 # SIGTERM to the ranks (as a batch system's cancel sends it to every task): a checkpoint, exit 130
-"${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --out "$work/term" > "$work/term.log" 2>&1 &
-pid=$!
-for _ in $(seq 600); do
-  [ "$(cat "$work/term/chute_dam_dry_diagnostics.csv" 2> /dev/null | wc -l)" -ge 20 ] && break
-  sleep 0.1
-done
+stepping_run "$work/term"
 pkill -TERM -P $pid
 wait $pid
 code=$?
@@ -110,12 +114,7 @@ code=$?
   no "SIGTERM on 2 ranks: exit $code: $(cat "$work/term.log")"
 
 # SIGTERM to mpirun itself: forwarded, the same checkpoint (mpirun returns its own code, 1)
-"${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --out "$work/term2" > "$work/term2.log" 2>&1 &
-pid=$!
-for _ in $(seq 600); do
-  [ "$(cat "$work/term2/chute_dam_dry_diagnostics.csv" 2> /dev/null | wc -l)" -ge 20 ] && break
-  sleep 0.1
-done
+stepping_run "$work/term2"
 kill -TERM $pid
 wait $pid
 code=$?
