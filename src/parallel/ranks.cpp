@@ -64,9 +64,7 @@ class MpiExchange final : public RankExchange {
     long mine = cell >= 0 ? cell : std::numeric_limits<long>::max(), lowest = mine;
     MPI_Allreduce(&mine, &lowest, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
     if (lowest == std::numeric_limits<long>::max()) return {};
-    int from = mine == lowest ? world_rank : world_size, owner = from;
-    MPI_Allreduce(&from, &owner, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-    return Ranks::broadcast(message, owner);
+    return Ranks::broadcast(message, d_.owner_of_cell(static_cast<int>(lowest)));  // a failing cell is an owned one
   }
 
  private:

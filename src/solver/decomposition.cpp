@@ -1,6 +1,7 @@
 #include "solver/decomposition.hpp"
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -52,18 +53,21 @@ std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector
 
 namespace {
 
-// ring[c]: the rings from the cells with ring 0 (-1: farther than depth)
-void rings_from(const Mesh& mesh, std::vector<int>& ring, int depth) {
-  std::vector<int> frontier, further;
-  for (int c = 0; c < mesh.n_cells; ++c)
-    if (ring[c] == 0) frontier.push_back(c);
+// ring[c] for the cells within depth rings of the seeds (ring 0), by paths through cells where
+// within is set (null: any); ring holds -1 elsewhere on entry. Returns the cells reached.
+std::vector<int> rings_from(const Mesh& mesh, const std::vector<int>& seeds, int depth, const unsigned char* within,
+                            std::vector<int>& ring) {
+  std::vector<int> reached(seeds), frontier(seeds), further;
+  for (int c : seeds) ring[c] = 0;
   for (int r = 1; r <= depth; ++r) {
     further.clear();
     for (int c : frontier)
       for (int nb : mesh.cell_neighbors[c])
-        if (nb >= 0 && ring[nb] < 0) ring[nb] = r, further.push_back(nb);
+        if (nb >= 0 && ring[nb] < 0 && (!within || within[nb])) ring[nb] = r, further.push_back(nb);
+    reached.insert(reached.end(), further.begin(), further.end());
     frontier.swap(further);
   }
+  return reached;
 }
 
 }  // namespace
@@ -75,33 +79,32 @@ Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const
   d.halo_depth = halo_depth_for(stages);
   d.block_owner = partition_blocks(mesh, ranks, block_weights);
   const int n = mesh.n_cells;
-  // per rank, its region's rings (only this rank's and, for the lists, each other rank's)
-  auto region_rings = [&](int q) {
-    std::vector<int> ring(n, -1);
-    for (int c = 0; c < n; ++c)
-      if (d.block_owner[c / B] == q) ring[c] = 0;
-    rings_from(mesh, ring, d.halo_depth);
-    return ring;
-  };
-  const std::vector<int> mine = region_rings(rank);
+  std::vector<int> ring(n, -1);
+  for (int c = 0; c < n; ++c)
+    if (d.owner_of_cell(c) == rank) d.owned_cells.push_back(c);
+  rings_from(mesh, d.owned_cells, d.halo_depth, nullptr, ring);
   d.owned.assign(n, 0);
   d.region.assign(n, 0);
   d.seedable.assign(n, 0);
+  std::map<int, std::vector<int>> received;  // per other rank: its cells in this region, ascending
   for (int c = 0; c < n; ++c) {
-    d.owned[c] = mine[c] == 0;
-    d.region[c] = mine[c] >= 0;
-    d.seedable[c] = mine[c] >= 0 && mine[c] <= seed_depth_for(stages);
-    if (d.owned[c]) d.owned_cells.push_back(c);
+    d.owned[c] = ring[c] == 0;
+    d.region[c] = ring[c] >= 0;
+    d.seedable[c] = ring[c] >= 0 && ring[c] <= seed_depth_for(stages);
+    if (ring[c] > 0) received[d.owner_of_cell(c)].push_back(c);
   }
-  for (int q = 0; q < ranks; ++q) {
-    if (q == rank) continue;
-    Decomposition::Peer peer{q, {}, {}};
-    const std::vector<int> theirs = region_rings(q);
-    for (int c = 0; c < n; ++c) {
-      if (d.owned[c] && theirs[c] > 0) peer.send.push_back(c);
-      if (theirs[c] == 0 && mine[c] > 0) peer.recv.push_back(c);
+  // what this rank sends another: its cells within halo_depth rings of that rank's, found from
+  // the other's cells in this region by paths inside it (a path of at most halo_depth rings to an
+  // owned cell lies within halo_depth of that cell); a rank with no cell here gets none
+  std::vector<int> theirs(n, -1);
+  for (auto& [q, recv] : received) {
+    Decomposition::Peer peer{q, {}, std::move(recv)};
+    for (int c : rings_from(mesh, peer.recv, d.halo_depth, d.region.data(), theirs)) {
+      if (d.owned[c]) peer.send.push_back(c);
+      theirs[c] = -1;
     }
-    if (!peer.send.empty() || !peer.recv.empty()) d.peers.push_back(std::move(peer));
+    std::sort(peer.send.begin(), peer.send.end());
+    d.peers.push_back(std::move(peer));
   }
   return d;
 }
