@@ -127,12 +127,6 @@ class ObstacleLoads {
   }
   // the depth that left budgeted cell k's crest through its local edge i this step
   double exit_term(std::size_t k, int i) const { return s_.model().depth(s_.budget()[k].edge_in[i]); }
-  // the crest exits in order: obstacle by obstacle, each one's list
-  std::vector<std::pair<std::size_t, int>> crest_exits() const {
-    std::vector<std::pair<std::size_t, int>> all;
-    for (const Obstacle& ob : obstacles_) all.insert(all.end(), ob.crest_exits.begin(), ob.crest_exits.end());
-    return all;
-  }
   // The terms of every budgeted cell (term_width each) and crest exit, to sum.
   std::vector<double>& terms() { return terms_; }
   std::vector<double>& exit_terms() { return exit_terms_; }

@@ -464,7 +464,6 @@ class Run {
   void record_loads(double dt) {
     if (!dist_) return loads_.record(dt, solver_.time);
     const std::vector<int>& cells = solver_.budget_cells();
-    if (crest_exits_.empty()) crest_exits_ = loads_.crest_exits();
     constexpr int W = ObstacleLoads<Model>::term_width;
     std::vector<double>& mine = gather_send_;  // records of 1 + W: the cell's position, its terms; -1 - exit, its depth
     mine.clear();
@@ -474,19 +473,22 @@ class Run {
       mine.resize(mine.size() + W);
       loads_.cell_terms(k, dt, &mine[mine.size() - W]);
     }
-    for (std::size_t j = 0; j < crest_exits_.size(); ++j) {
-      const auto [k, i] = crest_exits_[j];
-      if (!decomposition_.owned[cells[k]]) continue;
-      mine.push_back(-1.0 - static_cast<double>(j));
-      mine.push_back(loads_.exit_term(k, i));
-      mine.resize(mine.size() + W - 1, 0.0);
-    }
+    std::size_t n_exits = 0;  // the crest exits, obstacle by obstacle (ObstacleLoads::exit_terms' order)
+    for (const auto& ob : loads_.obstacles())
+      for (const auto& [k, i] : ob.crest_exits) {
+        if (decomposition_.owned[cells[k]]) {
+          mine.push_back(-1.0 - static_cast<double>(n_exits));
+          mine.push_back(loads_.exit_term(k, i));
+          mine.resize(mine.size() + W - 1, 0.0);
+        }
+        ++n_exits;
+      }
     Ranks::gather(mine, gathered_small_);
     if (!root_) return;
     std::vector<double>& terms = loads_.terms();
     std::vector<double>& exits = loads_.exit_terms();
     terms.assign(W * cells.size(), 0.0);
-    exits.assign(crest_exits_.size(), 0.0);
+    exits.assign(n_exits, 0.0);
     const std::vector<double>& in = gathered_small_.values;
     for (std::size_t r = 0; r < in.size(); r += 1 + W) {
       const long at = static_cast<long>(in[r]);
@@ -756,7 +758,6 @@ class Run {
   double busiest_active_steps_ = 0, owned_active_steps_ = 0;  // summed over the steps: the busiest rank's, all
   std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
   std::vector<int> owned_blocks_;
-  std::vector<std::pair<std::size_t, int>> crest_exits_;  // the obstacles' crest exits, in order
   std::vector<double> gather_send_;                      // kept: no fresh memory per gather
   Ranks::Gathered gathered_cells_, gathered_small_;
 };
