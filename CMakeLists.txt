@@ -55,6 +55,7 @@ add_library(granfv_core
   src/solver/fluxes.cpp
   src/solver/update.cpp
   src/solver/budget.cpp
+  src/solver/local_steps.cpp
   src/solver/decomposition.cpp
   src/parallel/ranks.cpp
   src/io/scene.cpp

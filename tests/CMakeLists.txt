@@ -6,7 +6,7 @@ target_link_libraries(granfv_unit PRIVATE granfv_core GTest::gtest_main Eigen3::
 target_compile_definitions(granfv_unit PRIVATE GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(granfv_unit PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 
-add_executable(granfv_verification verification/test_consistency.cpp verification/test_gate.cpp verification/test_dry_cases.cpp verification/test_chute_runs.cpp verification/test_restart.cpp verification/test_mixture_cases.cpp verification/test_wet_scenes.cpp verification/test_determinism.cpp verification/test_exact_cases.cpp)
+add_executable(granfv_verification verification/test_consistency.cpp verification/test_gate.cpp verification/test_dry_cases.cpp verification/test_chute_runs.cpp verification/test_restart.cpp verification/test_mixture_cases.cpp verification/test_wet_scenes.cpp verification/test_determinism.cpp verification/test_exact_cases.cpp verification/test_local_steps.cpp)
 target_link_libraries(granfv_verification PRIVATE granfv_core GTest::gtest_main)
 target_compile_definitions(granfv_verification PRIVATE GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(granfv_verification PROPERTIES LABELS verification ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)

@@ -201,8 +201,8 @@ verification::Variant variant_with(const std::string& variant, const std::string
 }
 
 int command_verify(const std::string& name, double size, const std::string& variant, const std::string& limiter,
-                   double dry_depth, double speed_limit_depth, double desingularisation_depth, bool csv,
-                   const std::string& cells_csv) {
+                   double dry_depth, double speed_limit_depth, double desingularisation_depth, int time_levels,
+                   bool csv, const std::string& cells_csv) {
   using namespace verification;
   const CaseInfo& info = find_case(name);
   Variant v = variant_with(variant, limiter);
@@ -210,6 +210,10 @@ int command_verify(const std::string& name, double size, const std::string& vari
   if (dry_depth >= 0) v.options.dry_depth = dry_depth;
   if (speed_limit_depth >= 0) v.options.speed_limit_depth = speed_limit_depth;
   if (desingularisation_depth >= 0) v.options.desingularisation_depth = desingularisation_depth;
+  if (time_levels > 1 && v.options.time_integrator != TimeIntegrator::ssp_rk2)
+    throw InputError("command line", "verify --time-levels", "local time steps need a variant with the ssp_rk2 integrator (" + v.name + " has " +
+                                          to_string(v.options.time_integrator) + ")");
+  v.options.time_levels = time_levels;
   const CaseResult r = run_case(name, size > 0 ? size : info.default_size, v.options, cells_csv);
   if (csv) {
     std::printf("case,variant,size,cells,steps,simulated_time,wall_s,l1,linf,front_error,front_cells,min_depth,mass_change\n");
@@ -477,6 +481,7 @@ int run_command(int argc, char** argv) {
   auto* verify = app.add_subcommand("verify", "run a verification case against its exact solution (docs/accuracy.md)");
   std::string verify_case, verify_variant = verification::variants().front().name;
   double verify_size = 0, verify_dry_depth = -1, verify_speed_limit_depth = -1, verify_desingularisation_depth = -1;
+  int verify_time_levels = 1;
   bool verify_csv = false, verify_list = false;
   std::string verify_cells, verify_model = "mixture", verify_limiter;
   verify->add_option("case", verify_case, "the case (--list names them)");
@@ -489,6 +494,8 @@ int run_command(int argc, char** argv) {
   verify->add_option("--speed-limit-depth", verify_speed_limit_depth, "[numerics] speed_limit_depth [m] for this run (0: off)");
   verify->add_option("--desingularisation-depth", verify_desingularisation_depth,
                      "[numerics] desingularisation_depth [m] for this run (0: u = q/h wherever h > 0)");
+  verify->add_option("--time-levels", verify_time_levels, "[numerics] time_levels for this run (local time steps; 1: off)")
+      ->check(CLI::Range(1, SchemeOptions::max_time_levels));
   verify->add_option("--threads", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::Range(0, 4096));
   verify->add_flag("--csv", verify_csv, "print a CSV header and row");
   verify->add_option("--cells-out", verify_cells, "write each cell's depth, velocity and the exact values (CSV)");
@@ -549,7 +556,8 @@ int run_command(int argc, char** argv) {
         return command_consistency(verify_model, verify_size > 0 ? verify_size : 0.05, verify_variant, verify_limiter,
                                    verify_csv);
       return command_verify(verify_case, verify_size, verify_variant, verify_limiter, verify_dry_depth,
-                            verify_speed_limit_depth, verify_desingularisation_depth, verify_csv, verify_cells);
+                            verify_speed_limit_depth, verify_desingularisation_depth, verify_time_levels, verify_csv,
+                            verify_cells);
     }
     if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_limiter, bench_json);
     if (*run) {
@@ -583,6 +591,9 @@ int run_command(int argc, char** argv) {
                   s.relative_mass_error, s.mass_outflow, s.mass_initial);
       std::printf("active set: %.1f%% of the cell-steps computed, %.1f ns per computed cell-step\n",
                   100.0 * s.active_cell_steps / std::max(1L, s.cell_steps), ns_active);
+      if (scene.numerics.time_levels > 1)
+        std::printf("local time steps: %d levels, %ld of the %ld steps taken again as global steps\n", scene.numerics.time_levels,
+                    s.local_retakes, s.steps);
       std::printf("phases:");
       for (int i = 0; i < PhaseTimes::n; ++i)
         std::printf(" %s %.1f ns", PhaseTimes::names[i], 1e9 * s.phases.seconds[i] / static_cast<double>(s.cell_steps));

@@ -60,6 +60,7 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
   h.integer(o.edge_gauss_points), h.number(o.cfl), h.number(o.desingularisation_depth), h.number(o.dry_depth);
   h.number(o.speed_limit_depth);
   h.integer(o.draining), h.integer(o.wet_dry_reconstruction), h.integer(o.rest_preserving);
+  if (o.time_levels > 1) h.text("time_levels"), h.integer(o.time_levels);  // hashed when given
   h.number(sc.output_interval_given ? sc.output_interval : -1.0);
   for (double t : sc.output_times) h.number(t);
   return h.value();

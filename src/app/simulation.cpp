@@ -40,6 +40,9 @@ class Run {
 
   RunSummary execute() {
     const auto wall_start = std::chrono::steady_clock::now();
+    if (Ranks::size() > 1 && sc_.numerics.time_levels > 1)
+      throw InputError(sc_.file, "numerics.time_levels",
+                       "local time steps run on one rank (expected 1 for a run on " + std::to_string(Ranks::size()) + " ranks)");
     if (sc_.gate) set_gate();
     set_initial_state(solver_, sc_.initial);
     const double mass0 = total_mass(solver_);
@@ -174,6 +177,7 @@ class Run {
     sum_.steps = solver_.steps;
     sum_.cell_steps = solver_.steps - steps_at_start > 0 ? (solver_.steps - steps_at_start) * mesh_.n_cells : 0;
     sum_.active_cell_steps = solver_.active_cell_steps - active_at_start;
+    sum_.local_retakes = solver_.local_retakes;
     sum_.solver_seconds = solver_.times.total();
     if (dist_) {
       sum_.load_imbalance = busiest_active_steps_ * Ranks::size() / std::max(1.0, owned_active_steps_);

@@ -31,6 +31,7 @@ struct RunSummary {
   long steps = 0;
   long cell_steps = 0;           // steps times all cells
   long active_cell_steps = 0;    // cells computed (the active set), summed over steps
+  long local_retakes = 0;        // local time steps: macro steps taken again as global steps
   double wall_seconds = 0, solver_seconds = 0;
   double output_seconds = 0;  // VTU fields, the .pvd and checkpoints
   double check_seconds = 0;   // per-step checks, peaks and the diagnostics CSV

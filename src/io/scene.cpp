@@ -442,7 +442,8 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   // [numerics]
   Section num(path, "numerics", sub(path, root, "numerics", false),
               {"order", "limiter", "time_integrator", "edge_gauss_points", "cfl", "desingularisation_depth", "draining",
-               "wet_dry_reconstruction", "rest_preserving", "dry_depth", "speed_limit_depth", "max_speed", "active_set"});
+               "wet_dry_reconstruction", "rest_preserving", "dry_depth", "speed_limit_depth", "max_speed", "active_set",
+               "time_levels"});
   auto& o = sc.numerics;
   const double order = num.number_or("order", 2, 1, 2);
   if (order != 1 && order != 2) num.fail("order", "expected 1 or 2");
@@ -467,6 +468,15 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   o.wet_dry_reconstruction = num.boolean("wet_dry_reconstruction", true);
   o.rest_preserving = num.boolean("rest_preserving", true);
   o.active_set = num.boolean("active_set", true);
+  const double levels = num.number_or("time_levels", 1, 1, SchemeOptions::max_time_levels);
+  if (levels != std::floor(levels)) num.fail("time_levels", "expected a whole number of levels (1: one step for every cell)");
+  o.time_levels = static_cast<int>(levels);
+  if (o.time_levels > 1) {  // what local time steps are built for (docs/scheme.md, "Local time steps")
+    if (o.time_integrator != TimeIntegrator::ssp_rk2)
+      num.fail("time_levels", "local time steps need time_integrator = \"ssp_rk2\" (the scene gives \"" + ti + "\")");
+    if (sc.model != "dry") num.fail("time_levels", "local time steps are built for model.kind = \"dry\" only");
+    if (sc.gate) num.fail("time_levels", "local time steps take no [gate]");
+  }
 
   // [output]
   Section out(path, "output", sub(path, root, "output", false),

@@ -23,6 +23,8 @@ struct SchemeOptions {
   bool wet_dry_reconstruction = true;  // flat surface in partially flooded cells (Liu et al. 2018)
   bool rest_preserving = true;         // no numerical diffusion between cells exactly at rest
   bool active_set = true;              // compute only cells with material and their neighbours
+  int time_levels = 1;                 // local time steps: cells step 2^m finest steps, m < time_levels (1: off)
+  static constexpr int max_time_levels = 6;
 };
 
 const char* to_string(Limiter l);

@@ -23,20 +23,20 @@ namespace granfv {
 using namespace solver_detail;
 
 template <FlowModel Model>
-double Solver<Model>::compute_fluxes() {
-  return ngp_ == 1 ? compute_fluxes_at<1>() : compute_fluxes_at<2>();
+double Solver<Model>::compute_fluxes(const int* edges, int count) {
+  return ngp_ == 1 ? compute_fluxes_at<1>(edges, count) : compute_fluxes_at<2>(edges, count);
 }
 
 template <FlowModel Model>
 template <int NGP>
-double Solver<Model>::compute_fluxes_at() {
+double Solver<Model>::compute_fluxes_at(const int* edges, int count) {
   // The edges go in batches of batch_width, in the active list's order: their edge points are
   // gathered lane by lane (ghost states at boundaries), the central-upwind flux (two square
   // roots and a division) is computed for the whole batch, and the fluxes are stored edge by
   // edge. Lanes past the list's end hold dry states and are dropped.
   constexpr int W = batch_width;
   double dt = INFINITY;
-  const int na = static_cast<int>(active_.edges().size());
+  const int na = count;
   const int n_batches = (na + W - 1) / W;
   const bool rest_preserving = options_.rest_preserving;
 #pragma omp parallel for schedule(static) reduction(min : dt)
@@ -44,14 +44,14 @@ double Solver<Model>::compute_fluxes_at() {
     const int first = j * W, count = std::min(W, na - first);
     Batch nx = {}, ny = {}, radius = {};
     for (int l = 0; l < count; ++l) {
-      const int e = active_.edges()[first + l];
+      const int e = edges[first + l];
       nx[l] = mesh_.edge_nx[e], ny[l] = mesh_.edge_ny[e], radius[l] = edge_cfl_radius_[e];
     }
     Batch H[NC] = {}, speed = {};
     for (int g = 0; g < NGP; ++g) {
       Batch PL[NP] = {}, PR[NP] = {}, cos_zeta = {};
       for (int l = 0; l < count; ++l) {
-        const int e = active_.edges()[first + l];
+        const int e = edges[first + l];
         const double* left = &pts_[((static_cast<std::size_t>(e) * 2) * NGP + g) * NQ];
         const double* right = &pts_[((static_cast<std::size_t>(e) * 2 + 1) * NGP + g) * NQ];
         double G[NP];
@@ -82,7 +82,7 @@ double Solver<Model>::compute_fluxes_at() {
       };
       Batch from_left = {}, from_right = {}, left_always = {};
       for (int l = 0; l < count; ++l) {
-        const int e = active_.edges()[first + l];
+        const int e = edges[first + l];
         const double* left = &pts_[static_cast<std::size_t>(e) * 2 * NGP * NQ];
         from_left[l] = side_fraction(left);
         if (mesh_.edge_cells[e][1] >= 0) {
@@ -100,10 +100,12 @@ double Solver<Model>::compute_fluxes_at() {
     }
     const Batch edge_dt = speed > 0.0 ? radius / speed : INFINITY;
     for (int l = 0; l < count; ++l) {
-      const int e = active_.edges()[first + l];
+      const int e = edges[first + l];
       for (int v = 0; v < NC; ++v) flux_[static_cast<std::size_t>(e) * NC + v] = H[v][l];
       dt = std::min(dt, edge_dt[l]);
     }
+    if (!edge_dt_.empty())  // local time steps: each edge's own (solver/local_steps.cpp)
+      for (int l = 0; l < count; ++l) edge_dt_[edges[first + l]] = edge_dt[l];
   }
   return dt;
 }
@@ -178,7 +180,7 @@ void Solver<Model>::compute_fraction_limits(const double* U, double dt) {
 }
 
 #define GRANFV_INSTANTIATE(M) \
-  template double Solver<M>::compute_fluxes(); \
+  template double Solver<M>::compute_fluxes(const int*, int); \
   template void Solver<M>::compute_fraction_limits(const double*, double); \
   template void Solver<M>::compute_drain_factors(const double*, double);
 GRANFV_EACH_MODEL(GRANFV_INSTANTIATE)

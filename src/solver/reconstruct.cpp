@@ -23,32 +23,32 @@ namespace granfv {
 using namespace solver_detail;
 
 template <FlowModel Model>
-void Solver<Model>::reconstruct() {
+void Solver<Model>::reconstruct(const int* cells, int count) {
   // one kernel per combination of the options it branches on, chosen once per call
   if (options_.order < 2) {
-    if (ngp_ == 1) reconstruct_cells<1, false, Limiter::none>();
-    else reconstruct_cells<2, false, Limiter::none>();
+    if (ngp_ == 1) reconstruct_cells<1, false, Limiter::none>(cells, count);
+    else reconstruct_cells<2, false, Limiter::none>(cells, count);
     return;
   }
   switch (options_.limiter) {
     case Limiter::minmod:
-      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::minmod>();
-      else reconstruct_cells<2, true, Limiter::minmod>();
+      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::minmod>(cells, count);
+      else reconstruct_cells<2, true, Limiter::minmod>(cells, count);
       break;
     case Limiter::barth_jespersen:
-      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::barth_jespersen>();
-      else reconstruct_cells<2, true, Limiter::barth_jespersen>();
+      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::barth_jespersen>(cells, count);
+      else reconstruct_cells<2, true, Limiter::barth_jespersen>(cells, count);
       break;
     case Limiter::none:
-      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::none>();
-      else reconstruct_cells<2, true, Limiter::none>();
+      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::none>(cells, count);
+      else reconstruct_cells<2, true, Limiter::none>(cells, count);
       break;
   }
 }
 
 template <FlowModel Model>
 template <int NGP, bool SECOND, Limiter LIMITER>
-void Solver<Model>::reconstruct_cells() {
+void Solver<Model>::reconstruct_cells(const int* cells, int count) {
   constexpr int NPTS = 3 * NGP;
   // the gradients' four lanes: entries first_lane.. of a cell's record (primitives, surface)
   constexpr int first_lane = NP - 3, surface = 3;
@@ -74,15 +74,16 @@ void Solver<Model>::reconstruct_cells() {
     }
     if constexpr (LIMITER != Limiter::none) clip_gradients<NPTS>(d, px, py, gx, gy);
   };
-  const int na = static_cast<int>(active_.cells().size());
+  const int na = count;
+  const bool local_steps = !edge_pressure_.empty();
   const double gt[2] = {gauss_t_[0], gauss_t_[1]}, gauss_weight[2] = {gauss_w_[0], gauss_w_[1]};
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
-    const int c = active_.cells()[k];
+    const int c = cells[k];
     if constexpr (SECOND) {
       // the neighbours' primitives are the loads this loop waits for: ask for a later cell's early
       if (k + prefetch_distance < na) {
-        const CellFaces& later = faces_[active_.cells()[k + prefetch_distance]];
+        const CellFaces& later = faces_[cells[k + prefetch_distance]];
         for (int m = 0; m < 3; ++m)
           if (later.nb[m] >= 0) __builtin_prefetch(&cell_[static_cast<std::size_t>(later.nb[m]) * NS]);
       }
@@ -266,20 +267,26 @@ void Solver<Model>::reconstruct_cells() {
       }
       sbx += pressure_sum * geo.lnx[i];
       sby += pressure_sum * geo.lny[i];
+      if (local_steps) edge_pressure_[3 * static_cast<std::size_t>(c) + i] = pressure_sum;
     }
     if (wet) {
       const double weight = model_.weight(P, geo.cos_zeta);
       bed_source_[2 * c] = sbx - weight * gwx;
       bed_source_[2 * c + 1] = sby - weight * gwy;
+      // local time steps take the source by parts: each edge's pressure with its edge's step,
+      // -weight grad w with the cell's (solver/local_steps.cpp). Stored as factors: a product
+      // shared with the lines above would keep GCC from fusing them (other bits)
+      if (local_steps) cell_bed_[3 * c] = weight, cell_bed_[3 * c + 1] = gwx, cell_bed_[3 * c + 2] = gwy;
     } else {
       bed_source_[2 * c] = bed_source_[2 * c + 1] = 0.0;
+      if (local_steps) cell_bed_[3 * c] = cell_bed_[3 * c + 1] = cell_bed_[3 * c + 2] = 0.0;
     }
   }
 }
 
 
 #define GRANFV_INSTANTIATE(M) \
-  template void Solver<M>::reconstruct();
+  template void Solver<M>::reconstruct(const int*, int);
 GRANFV_EACH_MODEL(GRANFV_INSTANTIATE)
 #undef GRANFV_INSTANTIATE
 

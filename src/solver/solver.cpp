@@ -32,10 +32,16 @@ template <FlowModel Model>
 Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& model, const SchemeOptions& options,
                       std::vector<BoundaryCondition> conditions)
     : mesh_(mesh), chute_(chute), model_(model), options_(options), conditions_(std::move(conditions)),
+      // (local time steps: a macro step too changes cells within the stages' rings of a seed,
+      // solver/local_steps.cpp)
       active_(mesh, tableau_of(options.time_integrator).stages, source_cells(mesh, conditions_)) {
   if (conditions_.size() != mesh_.boundary_names.size())
     throw std::invalid_argument("Solver: one boundary condition per mesh boundary name expected");
   for (const auto& bc : conditions_) prescribes_fraction_.push_back(boundary_kinds()[static_cast<int>(bc.kind)].prescribes_fraction);
+  if (options_.time_levels < 1 || options_.time_levels > SchemeOptions::max_time_levels)
+    throw std::invalid_argument("Solver: time_levels must be 1 to " + std::to_string(SchemeOptions::max_time_levels));
+  if (options_.time_levels > 1 && options_.time_integrator != TimeIntegrator::ssp_rk2)
+    throw std::invalid_argument("Solver: local time steps need the ssp_rk2 integrator");
   ngp_ = options_.edge_gauss_points;
   if (ngp_ == 1) {
     gauss_t_ = {0.5, 0.0}, gauss_w_ = {1.0, 0.0};
@@ -72,6 +78,17 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   }
   U_.assign(static_cast<std::size_t>(NC) * n, 0.0);
   U0_ = U_;
+  if (options_.time_levels > 1) {  // solver/local_steps.cpp
+    if (Model::implicit_step_lanes != 1 || has_fraction)
+      throw std::invalid_argument("Solver: local time steps are built for the dry model only");
+    edge_dt_.assign(mesh_.n_edges, INFINITY);
+    edge_pressure_.assign(3 * static_cast<std::size_t>(n), 0.0);
+    cell_bed_.assign(3 * static_cast<std::size_t>(n), 0.0);
+    Usub_ = U_;
+    cell_level_.assign(n, 0);
+    edge_level_.assign(mesh_.n_edges, 0);
+    level_scratch_.assign(n, 0);
+  }
   cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);
   next_ = cell_;
   geometry_.resize(n);
@@ -326,9 +343,9 @@ void Solver<Model>::start_stage(int stage, bool from_outside) {
 
 template <FlowModel Model>
 double Solver<Model>::stage_fluxes() {
-  { PhaseClock clock(times.seconds[1]); reconstruct(); }
+  { PhaseClock clock(times.seconds[1]); reconstruct(active_.cells().data(), static_cast<int>(active_.cells().size())); }
   PhaseClock clock(times.seconds[2]);
-  const double dt = compute_fluxes();
+  const double dt = compute_fluxes(active_.edges().data(), static_cast<int>(active_.edges().size()));
   if (!gate_edges_.empty()) apply_gate();
   return dt;
 }
@@ -337,6 +354,7 @@ template <FlowModel Model>
 void Solver<Model>::set_gate(std::vector<int> edges, double opening_time) {
   for (int e : edges)
     if (e < 0 || e >= mesh_.n_edges || mesh_.is_boundary(e)) throw std::invalid_argument("set_gate: not an interior edge");
+  if (options_.time_levels > 1 && !edges.empty()) throw std::invalid_argument("set_gate: local time steps take no gate");
   gate_edges_ = std::move(edges);
   gate_opening_ = opening_time;
 }
@@ -384,14 +402,14 @@ void Solver<Model>::apply_gate() {
 }
 
 template <FlowModel Model>
-double Solver<Model>::first_step(double dt_cfl, double dt_max, const SspTableau& rk, bool& to_dt_max) {
+double Solver<Model>::first_step(double dt_cfl, double dt_max, double length, bool& to_dt_max) {
   double frozen_bound = active_.frozen_dt_bound();
   if (exchange_) {  // the step and the frozen films' bound over every rank's edges
     double both[2] = {dt_cfl, frozen_bound};
     exchange_->min(both, 2);
     dt_cfl = both[0], frozen_bound = both[1];
   }
-  if (std::min(dt_cfl, dt_max / rk.length) > frozen_bound) {
+  if (std::min(dt_cfl, dt_max / length) > frozen_bound) {
     // an edge of a frozen film left out might have set a shorter step (a flow almost at rest):
     // the first stage again with every film in
     { PhaseClock clock(times.seconds[0]); build_active_set(U_.data(), false, false); }
@@ -399,9 +417,10 @@ double Solver<Model>::first_step(double dt_cfl, double dt_max, const SspTableau&
     if (exchange_) exchange_->min(&dt_cfl, 1);
   }
   last_active_ = static_cast<long>(active_.cells().size());
+  last_updates_ = last_active_;
   active_cell_steps += last_active_;
-  to_dt_max = dt_cfl * rk.length >= dt_max;
-  const double dt = to_dt_max ? dt_max / rk.length : dt_cfl;
+  to_dt_max = dt_cfl * length >= dt_max;
+  const double dt = to_dt_max ? dt_max / length : dt_cfl;
   if (!(dt > 0.0) || !std::isfinite(dt)) {
     std::ostringstream s;
     s << "step " << steps + 1 << " at t = " << time << " s: time step " << dt << " s is not positive";
@@ -412,6 +431,11 @@ double Solver<Model>::first_step(double dt_cfl, double dt_max, const SspTableau&
 
 template <FlowModel Model>
 double Solver<Model>::step(double dt_max) {
+  return options_.time_levels > 1 ? local_step(dt_max) : global_step(dt_max);
+}
+
+template <FlowModel Model>
+double Solver<Model>::global_step(double dt_max) {
   // SSP Runge–Kutta (solver/ssp.hpp): each stage an Euler step of the same dt from the active
   // set's cells, the step rk.length of them (docs/scheme.md, the step)
   const bool from_outside = !primitives_current_;  // the state was set or restored since the last step
@@ -427,7 +451,7 @@ double Solver<Model>::step(double dt_max) {
     }
     start_stage(stage, from_outside);
     const double dt_cfl = stage_fluxes();
-    if (stage == 0) dt = first_step(dt_cfl, dt_max, rk, to_dt_max);
+    if (stage == 0) dt = first_step(dt_cfl, dt_max, rk.length, to_dt_max);
     PhaseClock clock(times.seconds[3]);
     if (options_.draining) compute_drain_factors(U_.data(), dt);  // and the fraction's limits
     else if constexpr (has_fraction) compute_fraction_limits(U_.data(), dt);
@@ -461,6 +485,7 @@ template <FlowModel Model>
 void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankExchange& exchange) {
   if (static_cast<int>(decomposition.owned.size()) != mesh_.n_cells)
     throw std::invalid_argument("set_decomposition: a decomposition of another mesh");
+  if (options_.time_levels > 1) throw std::invalid_argument("set_decomposition: local time steps run on one rank");
   decomposition_ = &decomposition;
   exchange_ = &exchange;
   const auto& owned = decomposition.owned;
@@ -540,7 +565,7 @@ void Solver<Model>::restore_previous() {
   fraction_source -= last_source;
   --steps;
   cell_steps -= mesh_.n_cells;
-  active_cell_steps -= last_active_;
+  active_cell_steps -= last_updates_;
 }
 
 template <FlowModel Model>

@@ -80,7 +80,10 @@ class Solver {
   // source s_s over the area and time): m_s changes by this and by boundary fluxes only (a
   // serial run's; a distributed rank's adds the cells it computes, ghosts too)
   double fraction_source = 0.0, last_source = 0.0;
-  long active_cell_steps = 0;  // cells computed, summed over steps (the step's active set)
+  long active_cell_steps = 0;  // cells computed, summed over steps (the step's active set; with
+                               // local time steps, the cells each substep updates)
+  long local_retakes = 0;      // local time steps taken again as one global step (a due edge's
+                               // bound fell below its step during the macro step)
   int active_cells() const { return static_cast<int>(active_.cells().size()); }
   // The cells of the last step's active set.
   const std::vector<int>& active_cell_list() const { return active_.cells(); }
@@ -131,7 +134,26 @@ class Solver {
   void start_stage(int stage, bool from_outside);
   double stage_fluxes();
   void apply_gate();  // the gate's edges: their flux scaled, the closed part's wall load added
-  double first_step(double dt_cfl, double dt_max, const SspTableau& rk, bool& to_dt_max);
+  // (length: the step in Euler steps of dt_cfl's size)
+  double first_step(double dt_cfl, double dt_max, double length, bool& to_dt_max);
+  double global_step(double dt_max);
+  // Local time steps (numerics.time_levels > 1; solver/local_steps.cpp, docs/scheme.md): one
+  // macro step of 2^(levels - 1) finest steps; a macro step whose due edge outgrows its step is
+  // taken again as a global step.
+  double local_step(double dt_max);
+  void assign_levels(double finest);  // cell and edge levels, and the substeps' lists
+  void drain_local(const double* U, const int* cells, int count, int due_level);
+  // a substep stage's update of cells[0, count) (fail()s where a state went bad)
+  void update_local(const double* U0, int stage, const int* cells, int count, int due_level);
+  void budget_local(int stage, int due_level);
+  // the steps of an edge or a cell of level m in the substep whose due levels are <= due_level
+  double edge_step(int e, int due_level) const {
+    return active_.edge_in(e) && edge_level_[e] <= due_level ? level_step_[edge_level_[e]] : 0.0;
+  }
+  double cell_step(int c, int due_level) const { return cell_level_[c] <= due_level ? level_step_[cell_level_[c]] : 0.0; }
+  // a stage's state before its implicit part: the thin films' momentum, the desingularised
+  // velocity u and the depth h that part reads
+  void settle_thin(double* Uc, double& u, double& h) const;
   // from_outside: the state was set from outside since the last build (every cell may hold
   // material); freeze: leave out films at rest far from moving or thick material (docs/scheme.md)
   void build_active_set(const double* U, bool from_outside, bool freeze);
@@ -150,12 +172,12 @@ class Solver {
   // The record of cell c from its conserved state Uc (out of line: every caller gets the same bits).
   void cell_primitives(int c, const double* Uc, double* out) const;
   void compute_primitives(const double* U);  // every cell, into both buffers
-  void reconstruct();
+  void reconstruct(const int* cells, int count);
   template <int NGP, bool SECOND, Limiter LIMITER>
-  void reconstruct_cells();
-  double compute_fluxes();  // returns the step the edges allow
+  void reconstruct_cells(const int* cells, int count);
+  double compute_fluxes(const int* edges, int count);  // returns the step the edges allow
   template <int NGP>
-  double compute_fluxes_at();
+  double compute_fluxes_at(const int* edges, int count);
   void compute_drain_factors(const double* U, double dt);
   // where a cell's edge fractions would send out more of a species than it holds, pulls its
   // outgoing edges' fraction fluxes toward its cell fraction (in flux_): for every active cell
@@ -236,6 +258,16 @@ class Solver {
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
   std::vector<int> boundary_edges_;
   long last_active_ = 0;  // the cells of the last step's active set
+  long last_updates_ = 0;  // what the last step added to active_cell_steps
+  // local time steps (empty without): per edge, the step its last flux allows; per cell, its
+  // edges' pressure parts of the bed source and the rest's factors (weight, grad w); the
+  // substep's start state; the levels; the active cells and edges by level, with the ends of
+  // each level's prefix; the step of each level
+  std::vector<double> edge_dt_, edge_pressure_, cell_bed_, Usub_;
+  std::vector<unsigned char> cell_level_, edge_level_, level_scratch_;
+  std::vector<int> local_cells_, local_edges_;
+  std::array<int, 8> local_cell_end_{}, local_edge_end_{};
+  std::array<double, 8> level_step_{};
   std::vector<double> film_dt_bound_;   // per cell: the shortest step the edges of a film at rest there allow
   double stage_outflow(double dt) const;      // first-quantity outflow of one Euler stage
   // What the update applies of edge i's flux per unit flux: its signed length, times the donor's

@@ -71,6 +71,37 @@ inline void Solver<Model>::store_primitives(int c, const double* P, double Y, do
 }
 
 template <FlowModel Model>
+inline void Solver<Model>::settle_thin(double* Uc, double& u, double& h) const {
+  // what the implicit part needs
+  h = model_.depth(Uc);
+  const double M = model_.inertial_mass(Uc);
+  u = 0.0;
+  if (h > 0.0 && M > 0.0) {
+    if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
+      Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
+    } else {
+      const double factor = velocity_factor(h, M);
+      u = Uc[Model::momentum_x] * factor;
+      if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
+        Uc[Model::momentum_y] *= factor * M;
+        Uc[Model::momentum_x] = M * u;
+      }
+    }
+  }
+}
+
+template <FlowModel Model>
+inline bool Solver<Model>::store_state(int c, const double* Uc, double* Uout) const {
+  const int n = mesh_.n_cells;
+  bool good = Uc[0] >= 0.0;
+  for (int v = 0; v < NC; ++v) {
+    Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
+    good = good && std::isfinite(Uc[v]);
+  }
+  return good;
+}
+
+template <FlowModel Model>
 inline double Solver<Model>::applied_length(int c, const CellFaces& faces, int i, double mass_flux) const {
   // the edge's signed length, times the donor's draining factor (the donor: the cell the mass
   // flux leaves; selected, not branched on)

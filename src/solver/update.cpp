@@ -87,33 +87,7 @@ inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const dou
   } else {
     for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
   }
-  // what the implicit part needs
-  h = model_.depth(Uc);
-  const double M = model_.inertial_mass(Uc);
-  u = 0.0;
-  if (h > 0.0 && M > 0.0) {
-    if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
-      Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
-    } else {
-      const double factor = velocity_factor(h, M);
-      u = Uc[Model::momentum_x] * factor;
-      if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
-        Uc[Model::momentum_y] *= factor * M;
-        Uc[Model::momentum_x] = M * u;
-      }
-    }
-  }
-}
-
-template <FlowModel Model>
-inline bool Solver<Model>::store_state(int c, const double* Uc, double* Uout) const {
-  const int n = mesh_.n_cells;
-  bool good = Uc[0] >= 0.0;
-  for (int v = 0; v < NC; ++v) {
-    Uout[static_cast<std::size_t>(v) * n + c] = Uc[v];
-    good = good && std::isfinite(Uc[v]);
-  }
-  return good;
+  settle_thin(Uc, u, h);
 }
 
 template <FlowModel Model>

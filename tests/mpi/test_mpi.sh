@@ -129,6 +129,13 @@ args=("$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --set "time.output
 code=$?
 if [ $code -eq 0 ] && same_run chute_dam_dry "$work/restart.serial" "$work/restart"; then ok; else no "restart of a 3-rank checkpoint on 2 ranks (exit $code): $(tail -3 "$work/restart2.log")"; fi
 
+# local time steps run on one rank: refused on two (exit 2, the key named, nothing written)
+"${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --set numerics.time_levels=2 \
+  --out "$work/lts" > "$work/lts.log" 2>&1
+code=$?
+[ $code -eq 2 ] && grep -q "numerics.time_levels: local time steps run on one rank" "$work/lts.log" && [ ! -e "$work/lts" ] && ok ||
+  no "local time steps on 2 ranks: exit $code, expected 2: $(cat "$work/lts.log")"
+
 # a run that breaks down (a speed limit below the flow's, found by one rank): exit 3 on every
 # rank, the serial run's diagnosis once, the serial run's last good state
 bad=("$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --set time.end=0.3 --set "time.output_times=[0.15]" --set numerics.max_speed=1.0)
