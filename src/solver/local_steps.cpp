@@ -1,19 +1,20 @@
-// Local time steps (numerics.time_levels = L > 1; docs/scheme.md, "Local time steps"): edge-based
-// substeps (Osher & Sanders 1983), each an SSP-RK2 step of its own length, conservative and
-// positive as the global step is.
+// Local time steps (numerics.time_levels = L > 1; docs/scheme.md, "Local time steps"): each
+// cell steps with its own power of two of the finest step, each edge's flux is computed with its
+// own, conservative and positive as the global step is.
 //
 // A macro step is K = 2^(L - 1) finest steps dt0, the global step's dt. At its start every cell
 // gets a level m < L, the largest with 2^m dt0 within the bound of each of its edges (their
-// own cfl * inradius / speed), neighbours differing by one level at most; an edge takes the
-// finer level of its cells (a boundary edge level 0: boundary data keep their times), and then
-// a cell its finest edge's. Substep k = 0 .. K - 1 moves the edges and cells whose level m has k
-// a multiple of 2^m: all at k = 0, then the finer ones. In it each such edge applies its flux
-// with its own step 2^m dt0 to both its cells, each such cell its sources (gravity, friction,
-// the bed source's cell part) with its own.
-// The draining factor of each cell bounds the outflow over the substep's per-edge steps by its
-// content, so every stage is positive and every edge's mass leaves one cell and enters the other.
-// The bed source goes by parts: each edge's pressure with its edge's step (at rest it balances
-// that edge's flux), -weight grad w with the cell's (zero at rest): a lake at rest stays.
+// own cfl * inradius / speed), smoothed and graded; an edge takes the finer level of its cells,
+// and then a cell the finest level of its edges. Substep k = 0 .. K - 1 computes the fluxes of
+// the edges whose level m has k a multiple of 2^m (all at k = 0) and updates the cells whose
+// level does: an SSP-RK2 step of the cell's own step, with every one of its edges, the ones
+// computed now and the ones computed earlier in the macro step alike: an edge's two stages'
+// fluxes stay stored until it is computed again, and each of its cells applies them over its
+// own steps until the edge's step ends. Both sides thus receive the same flux over the edge's
+// step, and a uniform flow stays uniform across levels. The draining factor of a due cell sets
+// aside what it still owes its edges computed earlier and bounds what its edges computed now
+// take out over their whole steps; where a cell owes more than it holds, or a due edge's bound
+// has shrunk below its step, the macro step is taken again as one global step.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -34,14 +35,19 @@ namespace {
 // while every due edge's step stays within this factor of its bound at the substep's first
 // stage (cfl 0.45 becomes at most 0.675 there: the global step too lets its second stage's
 // speeds exceed the bound unchecked; positivity holds at any step, by the draining), and is
-// taken again as one global step otherwise. With 1.1 the dam chute took 151 of its 2171 macro
-// steps (2 levels) again, with 1.5 25.
+// taken again as one global step otherwise (with 1.1, 151 of the dam chute's 2171 macro steps
+// of 2 levels were, with 1.5 25, before the fluxes were stored).
 constexpr double bound_growth_allowed = 1.5;
-// Levels are smoothed over this many rings (assign_levels): the granular dam break's relative L1
-// at 0.1 m with 3 levels is 5.6e-3 unsmoothed, 4.3e-3 over one ring, 3.2e-3 over two, 1.7e-3
-// over four (global steps: 1.3e-3), the dam chute's cell updates 0.46 of the global steps' over
-// two rings and 0.50 over four (docs/scheme.md)
+// Levels are smoothed over this many rings (assign_levels): with 3 levels the granular dam
+// break's relative L1 at 0.1 m is 1.61e-3 unsmoothed and 1.33e-3 over two rings (global steps
+// 1.32e-3), the dam chute's cell updates 0.42 and 0.45 of the global steps', 20 and 6 of its
+// macro steps taken again (docs/scheme.md)
 constexpr int smoothing_rings = 2;
+// A donor whose outflow over its edges' steps takes more than this share of its content pays an
+// edge computed now at once, not over its own steps until the edge's step ends (the SSP
+// average of the stages can leave a cell paying out over its own steps short of a debt that
+// its first stage could cover)
+constexpr double lump_share = 0.5;
 }  // namespace
 
 template <FlowModel Model>
@@ -70,49 +76,31 @@ void Solver<Model>::assign_levels(double finest) {
   // ring of the material, and material moves at most the stages' rings in a macro step (the
   // active set's).
   const double* mass = U_.data();
-  for (int pass = 0; pass < smoothing_rings; ++pass) {
+  // one Jacobi pass: a cell with material at most `above` levels above each neighbour
+  auto limit_by_neighbours = [&](int above) {
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < na; ++k) {
       const int c = cells[k];
       int m = cell_level_[c];
-      if (!(mass[c] > 0.0)) {
-        level_scratch_[c] = static_cast<unsigned char>(m);
-        continue;
-      }
-      for (int i = 0; i < 3; ++i)
-        if (const int nb = faces_[c].nb[i]; nb >= 0 && active_.cell_in(nb)) m = std::min(m, static_cast<int>(cell_level_[nb]));
+      if (mass[c] > 0.0)
+        for (int i = 0; i < 3; ++i)
+          if (const int nb = faces_[c].nb[i]; nb >= 0 && active_.cell_in(nb)) m = std::min(m, cell_level_[nb] + above);
       level_scratch_[c] = static_cast<unsigned char>(m);
     }
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < na; ++k) cell_level_[cells[k]] = level_scratch_[cells[k]];
-  }
-  // graded: a cell at most one level above each neighbour (levels - 2 Jacobi passes reach it;
-  // the cells of an active edge are both active)
-  for (int pass = 0; pass + 2 < levels; ++pass) {
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < na; ++k) {
-      const int c = cells[k];
-      int m = cell_level_[c];
-      if (!(mass[c] > 0.0)) {
-        level_scratch_[c] = static_cast<unsigned char>(m);
-        continue;
-      }
-      for (int i = 0; i < 3; ++i)
-        if (const int nb = faces_[c].nb[i]; nb >= 0 && active_.cell_in(nb)) m = std::min(m, cell_level_[nb] + 1);
-      level_scratch_[c] = static_cast<unsigned char>(m);
-    }
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < na; ++k) cell_level_[cells[k]] = level_scratch_[cells[k]];
-  }
+  };
+  for (int pass = 0; pass < smoothing_rings; ++pass) limit_by_neighbours(0);
+  // graded: levels - 2 passes reach it (the cells of an active edge are both active)
+  for (int pass = 0; pass + 2 < levels; ++pass) limit_by_neighbours(1);
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nae; ++k) {
     const int e = edges[k];
     const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
     edge_level_[e] = r < 0 ? cell_level_[l] : std::min(cell_level_[l], cell_level_[r]);
   }
-  // From here a cell's level is its finest edge's: it takes its sources and friction at every
-  // substep an edge moves it, so the forces on a cell at rest beside finer cells (pressure,
-  // gravity, friction) act together.
+  // From here a cell's level is its finest edge's: its step is within every edge's bound, and
+  // it takes every flux, source and its friction with the one step.
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = cells[k];
@@ -140,61 +128,105 @@ void Solver<Model>::assign_levels(double finest) {
 }
 
 template <FlowModel Model>
-void Solver<Model>::drain_local(const double* U, const int* cells, int count, int due_level) {
-  // compute_drain_factors with each due edge's own step: the outflow over the substep's stage
-#pragma omp parallel for schedule(static)
+double Solver<Model>::applied_share(int c, int i, int stage, int due_level) const {
+  // what cell c applies of its local edge i's stored flux per unit of its own step: all of it,
+  // but where c is the donor of a lumped flux: the edge's whole step when it is computed, none
+  // after
+  const int e = faces_[c].edge[i];
+  const std::size_t at = static_cast<std::size_t>(e) * 2 + stage;
+  if (!edge_lumped_[at] || !(faces_[c].signed_len[i] * edge_applied_[at * NC] > 0.0)) return 1.0;
+  return edge_level_[e] <= due_level ? static_cast<double>(1 << (edge_level_[e] - cell_level_[c])) : 0.0;
+}
+
+template <FlowModel Model>
+bool Solver<Model>::drain_local(int substep, int stage, const int* cells, int count, int due_level) {
+  // compute_drain_factors over a due cell's debts: an edge computed now (level <= due) takes
+  // its flux out over its own step; an edge computed earlier in the macro step takes its stored
+  // flux out over the cell's step now and on until the edge's step ends. What is owed now must
+  // be in the cell; what the edges computed now take is bounded by what is left once all that
+  // is owed is set aside.
+  const double finest = level_step_[0];
+  bool short_of_content = false;
+#pragma omp parallel for schedule(static) reduction(|| : short_of_content)
   for (int k = 0; k < count; ++k) {
     const int c = cells[k];
     const CellFaces& faces = faces_[c];
-    double out = 0.0;
+    const int cell_steps_left = 1 << cell_level_[c];  // the cell's step in finest steps
+    double fresh = 0.0, owed = 0.0, owed_now = 0.0;
     for (int i = 0; i < 3; ++i) {
       const int e = faces.edge[i];
-      const double part = edge_step(e, due_level) * faces.signed_len[i] * flux_[static_cast<std::size_t>(e) * NC];
-      if (part > 0.0) out += part;
+      if (!active_.edge_in(e)) continue;
+      const int m = edge_level_[e];
+      if (m <= due_level) {
+        const double part = level_step_[m] * faces.signed_len[i] * flux_[static_cast<std::size_t>(e) * NC];
+        if (part > 0.0) fresh += part;
+      } else {
+        const std::size_t at = static_cast<std::size_t>(e) * 2 + stage;
+        const double rate = faces.signed_len[i] * edge_applied_[at * NC];
+        if (rate > 0.0 && !edge_lumped_[at]) {  // (a lumped outflow was paid when computed)
+          const int left = (((substep >> m) + 1) << m) - substep;  // finest steps to the edge's step's end
+          owed += left * finest * rate;
+          owed_now += cell_steps_left * finest * rate;
+        }
+      }
     }
-    const double content = U[c] * faces.area;
-    drain_[c] = out > content ? content / out : 1.0;
+    const double content = U_[c] * faces.area;
+    if (owed_now > content * (1.0 + 1e-12)) short_of_content = true;
+    const double room = std::max(0.0, content - owed);
+    drain_[c] = fresh > room ? room / fresh : 1.0;
+    lump_[c] = fresh + owed > lump_share * content;
+  }
+  return !short_of_content;
+}
+
+template <FlowModel Model>
+void Solver<Model>::apply_local(int stage, const int* edges, int count) {
+  // the flux each cell of a due edge applies per unit length at this stage, until the edge is
+  // computed again: the donor's draining factor times the edge's flux
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < count; ++k) {
+    const int e = edges[k];
+    const double* H = &flux_[static_cast<std::size_t>(e) * NC];
+    const int side = H[0] > 0.0 ? mesh_.edge_cells[e][0] : mesh_.edge_cells[e][1];
+    const int donor = side >= 0 ? side : mesh_.n_cells;
+    const double f = options_.draining ? drain_[donor] : 1.0;
+    const std::size_t at = static_cast<std::size_t>(e) * 2 + stage;
+    double* out = &edge_applied_[at * NC];
+    for (int v = 0; v < NC; ++v) out[v] = f * H[v];
+    edge_lumped_[at] = lump_[donor];
   }
 }
 
 template <FlowModel Model>
-void Solver<Model>::update_local(const double* U0, int stage, const int* cells, int count, int due_level) {
-  // the update (update.cpp) with each due edge's and the cell's own step; SSP-RK2's stages
+void Solver<Model>::update_local(int stage, const int* cells, int count, int due_level) {
+  // the update (update.cpp) of a due cell with its own step: every edge's applied flux of the
+  // stage (computed now or earlier in the macro step), its sources, friction, bed source
   if constexpr (Model::implicit_step_lanes == 1 && !has_fraction) {
     const int n = mesh_.n_cells;
-    const double a0 = stage == 0 ? 0.0 : 0.5;
+    const double a0 = stage == 0 ? 0.0 : 0.5;  // SSP-RK2 (solver/ssp.hpp)
     bool bad = false;
 #pragma omp parallel for schedule(static) reduction(|| : bad)
     for (int k = 0; k < count; ++k) {
       const int c = cells[k];
       const CellFaces& faces = faces_[c];
-      const CellGeometry& geo = geometry_[c];
-      double acc[NC] = {}, bed_x = 0.0, bed_y = 0.0;
+      const double dt = level_step_[cell_level_[c]];
+      double acc[NC] = {};
       for (int i = 0; i < 3; ++i) {
         const int e = faces.edge[i];
-        const double step = edge_step(e, due_level);
-        if (step == 0.0) continue;
-        const double* H = &flux_[static_cast<std::size_t>(e) * NC];
-        const double f = step * applied_length(c, faces, i, H[0]);
-        for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
-        const double pressure = step * edge_pressure_[3 * static_cast<std::size_t>(c) + i];
-        bed_x += pressure * geo.lnx[i];
-        bed_y += pressure * geo.lny[i];
+        if (!active_.edge_in(e)) continue;
+        const double* F = &edge_applied_[(static_cast<std::size_t>(e) * 2 + stage) * NC];
+        const double length = applied_share(c, i, stage, due_level) * faces.signed_len[i];
+        for (int v = 0; v < NC; ++v) acc[v] += length * F[v];
       }
-      const double dt = level_step_[cell_level_[c]];  // the cells of the list are due
       double Ue[NC], S[NC];
       load<NC>(U_.data(), c, n, Ue);
       model_.explicit_source(Ue, slope_[c], S);
-      for (int v = 0; v < NC; ++v) Ue[v] += dt * S[v];
-      const double* part = &cell_bed_[3 * static_cast<std::size_t>(c)];  // -weight grad w
-      bed_x -= dt * part[0] * part[1];
-      bed_y -= dt * part[0] * part[2];
-      for (int v = 0; v < NC; ++v) Ue[v] -= acc[v] * faces.inv_area;
-      Ue[Model::momentum_x] += bed_x;
-      Ue[Model::momentum_y] += bed_y;
+      for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
+      Ue[Model::momentum_x] += dt * bed_source_[2 * c];
+      Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
       if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;  // round-off (explicit_stage)
       double Uc[NC];
-      for (int v = 0; v < NC; ++v) Uc[v] = stage == 0 ? Ue[v] : a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+      for (int v = 0; v < NC; ++v) Uc[v] = stage == 0 ? Ue[v] : a0 * Usub_[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
       double u, h;
       settle_thin(Uc, u, h);
       model_.implicit_step(Uc, u, slope_[c].cos_zeta, slope_[c].kappa, (1.0 - a0) * dt);
@@ -221,14 +253,14 @@ void Solver<Model>::update_local(const double* U0, int stage, const int* cells, 
       fail(first, s.str());
     }
   } else {
-    (void)U0, (void)stage, (void)cells, (void)count, (void)due_level;
+    (void)stage, (void)cells, (void)count, (void)due_level;
     throw std::logic_error("local time steps are built for the dry model only");
   }
 }
 
 template <FlowModel Model>
 void Solver<Model>::budget_local(int stage, int due_level) {
-  // budget_explicit (budget.cpp) with the substep's steps: both SSP-RK2 stages weigh their
+  // budget_explicit (budget.cpp) with update_local's terms: both SSP-RK2 stages weigh their
   // increments 1/2, the rest 1/2 and 1 (budget_rest)
   const int n = mesh_.n_cells;
   const double w = 0.5, a0 = stage == 0 ? 0.0 : 0.5;
@@ -236,43 +268,33 @@ void Solver<Model>::budget_local(int stage, int due_level) {
     const int c = budget_cells_[k];
     CellBudget& b = budget_[k];
     double* expected = &budget_expected_[k * NC];
-    const CellFaces& faces = faces_[c];
-    const CellGeometry& geo = geometry_[c];
-    const double dt = active_.cell_in(c) ? cell_step(c, due_level) : 0.0;
-    if (dt == 0.0) {  // not updated: its state stays
+    if (!active_.cell_in(c) || cell_level_[c] > due_level) {  // not updated: its state stays
       for (int v = 0; v < NC; ++v) expected[v] = U_[static_cast<std::size_t>(v) * n + c];
       continue;
     }
-    double Ue[NC], acc[NC] = {}, bed_x = 0.0, bed_y = 0.0;
+    const CellFaces& faces = faces_[c];
+    const double dt = level_step_[cell_level_[c]];
+    double Ue[NC], S[NC], acc[NC] = {};
     load<NC>(U_.data(), c, n, Ue);
-    for (int i = 0; i < 3; ++i) {  // update_local's terms in its order
+    for (int i = 0; i < 3; ++i) {
       const int e = faces.edge[i];
-      const double step = edge_step(e, due_level);
-      if (step == 0.0) continue;
-      const double* H = &flux_[static_cast<std::size_t>(e) * NC];
-      const double f = step * applied_length(c, faces, i, H[0]);
+      if (!active_.edge_in(e)) continue;
+      const double* F = &edge_applied_[(static_cast<std::size_t>(e) * 2 + stage) * NC];
+      const double length = applied_share(c, i, stage, due_level) * faces.signed_len[i];
       for (int v = 0; v < NC; ++v) {
-        acc[v] += f * H[v];
-        b.edge_in[i][v] -= w * f * H[v];
+        acc[v] += length * F[v];
+        b.edge_in[i][v] -= w * dt * length * F[v];
       }
-      const double pressure = step * edge_pressure_[3 * static_cast<std::size_t>(c) + i];
-      bed_x += pressure * geo.lnx[i];
-      bed_y += pressure * geo.lny[i];
     }
-    double S[NC];
     model_.explicit_source(Ue, slope_[c], S);
     for (int v = 0; v < NC; ++v) {
-      Ue[v] += dt * S[v];
+      Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
       b.source[v] += w * dt * S[v] * faces.area;
     }
-    const double* part = &cell_bed_[3 * static_cast<std::size_t>(c)];
-    bed_x -= dt * part[0] * part[1];
-    bed_y -= dt * part[0] * part[2];
-    for (int v = 0; v < NC; ++v) Ue[v] -= acc[v] * faces.inv_area;
-    Ue[Model::momentum_x] += bed_x;
-    Ue[Model::momentum_y] += bed_y;
-    b.bed[0] += w * bed_x * faces.area;
-    b.bed[1] += w * bed_y * faces.area;
+    Ue[Model::momentum_x] += dt * bed_source_[2 * c];
+    Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
+    b.bed[0] += w * dt * bed_source_[2 * c] * faces.area;
+    b.bed[1] += w * dt * bed_source_[2 * c + 1] * faces.area;
     for (int v = 0; v < NC; ++v)
       expected[v] = stage == 0 ? Ue[v] : a0 * Usub_[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
   }
@@ -331,16 +353,22 @@ double Solver<Model>::local_step(double dt_max) {
         }
       }
       PhaseClock clock(times.seconds[3]);
-      drain_local(U_.data(), cells, nc, due);
-      for (int e : boundary_edges_) {  // stage_outflow, per edge step
-        const double step = edge_step(e, due);
-        if (step == 0.0) continue;
-        const double H = flux_[static_cast<std::size_t>(e) * NC];
-        const double f = options_.draining && H > 0.0 ? drain_[mesh_.edge_cells[e][0]] : 1.0;
-        outflow = std::fma(0.5 * step * mesh_.edge_length[e] * f, H, outflow);
+      if (!drain_local(k, stage, cells, nc, due)) {  // a cell owes more than it holds
+        U_ = U0_;
+        primitives_current_ = false;
+        ++local_retakes;
+        return global_step(dt_max);
+      }
+      apply_local(stage, edges, ne);
+      for (int e : boundary_edges_) {  // stage_outflow: what the due cells pay out at this stage
+        const int c = mesh_.edge_cells[e][0];
+        if (!active_.edge_in(e) || cell_level_[c] > due) continue;
+        const int i = faces_[c].edge[0] == e ? 0 : faces_[c].edge[1] == e ? 1 : 2;
+        outflow = std::fma(0.5 * level_step_[cell_level_[c]] * applied_share(c, i, stage, due) * mesh_.edge_length[e],
+                           edge_applied_[(static_cast<std::size_t>(e) * 2 + stage) * NC], outflow);
       }
       if (!budget_cells_.empty()) budget_local(stage, due);
-      update_local(Usub_.data(), stage, cells, nc, due);
+      update_local(stage, cells, nc, due);
       if (!budget_cells_.empty()) budget_rest(stage, rk);
     }
   }

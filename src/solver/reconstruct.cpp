@@ -75,7 +75,6 @@ void Solver<Model>::reconstruct_cells(const int* cells, int count) {
     if constexpr (LIMITER != Limiter::none) clip_gradients<NPTS>(d, px, py, gx, gy);
   };
   const int na = count;
-  const bool local_steps = !edge_pressure_.empty();
   const double gt[2] = {gauss_t_[0], gauss_t_[1]}, gauss_weight[2] = {gauss_w_[0], gauss_w_[1]};
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
@@ -267,19 +266,13 @@ void Solver<Model>::reconstruct_cells(const int* cells, int count) {
       }
       sbx += pressure_sum * geo.lnx[i];
       sby += pressure_sum * geo.lny[i];
-      if (local_steps) edge_pressure_[3 * static_cast<std::size_t>(c) + i] = pressure_sum;
     }
     if (wet) {
       const double weight = model_.weight(P, geo.cos_zeta);
       bed_source_[2 * c] = sbx - weight * gwx;
       bed_source_[2 * c + 1] = sby - weight * gwy;
-      // local time steps take the source by parts: each edge's pressure with its edge's step,
-      // -weight grad w with the cell's (solver/local_steps.cpp). Stored as factors: a product
-      // shared with the lines above would keep GCC from fusing them (other bits)
-      if (local_steps) cell_bed_[3 * c] = weight, cell_bed_[3 * c + 1] = gwx, cell_bed_[3 * c + 2] = gwy;
     } else {
       bed_source_[2 * c] = bed_source_[2 * c + 1] = 0.0;
-      if (local_steps) cell_bed_[3 * c] = cell_bed_[3 * c + 1] = cell_bed_[3 * c + 2] = 0.0;
     }
   }
 }

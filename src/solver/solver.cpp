@@ -82,12 +82,13 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
     if (Model::implicit_step_lanes != 1 || has_fraction)
       throw std::invalid_argument("Solver: local time steps are built for the dry model only");
     edge_dt_.assign(mesh_.n_edges, INFINITY);
-    edge_pressure_.assign(3 * static_cast<std::size_t>(n), 0.0);
-    cell_bed_.assign(3 * static_cast<std::size_t>(n), 0.0);
+    edge_applied_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * NC, 0.0);
     Usub_ = U_;
     cell_level_.assign(n, 0);
     edge_level_.assign(mesh_.n_edges, 0);
     level_scratch_.assign(n, 0);
+    lump_.assign(n + 1, 0);
+    edge_lumped_.assign(2 * static_cast<std::size_t>(mesh_.n_edges), 0);
   }
   cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);
   next_ = cell_;

@@ -138,19 +138,19 @@ class Solver {
   double first_step(double dt_cfl, double dt_max, double length, bool& to_dt_max);
   double global_step(double dt_max);
   // Local time steps (numerics.time_levels > 1; solver/local_steps.cpp, docs/scheme.md): one
-  // macro step of 2^(levels - 1) finest steps; a macro step whose due edge outgrows its step is
-  // taken again as a global step.
+  // macro step of 2^(levels - 1) finest steps; a macro step whose due edge outgrows its step, or
+  // where a cell owes more than it holds, is taken again as a global step.
   double local_step(double dt_max);
   void assign_levels(double finest);  // cell and edge levels, and the substeps' lists
-  void drain_local(const double* U, const int* cells, int count, int due_level);
-  // a substep stage's update of cells[0, count) (fail()s where a state went bad)
-  void update_local(const double* U0, int stage, const int* cells, int count, int due_level);
+  // the substep stage's draining factors of the due cells (false: a cell holds less than it
+  // owes now), then each due edge's flux to apply until it is computed again
+  bool drain_local(int substep, int stage, const int* cells, int count, int due_level);
+  void apply_local(int stage, const int* edges, int count);
+  // a substep stage's update of the due cells (fail()s where a state went bad)
+  void update_local(int stage, const int* cells, int count, int due_level);
+  // what cell c applies of its local edge i's stored flux per unit of its own step
+  double applied_share(int c, int i, int stage, int due_level) const;
   void budget_local(int stage, int due_level);
-  // the steps of an edge or a cell of level m in the substep whose due levels are <= due_level
-  double edge_step(int e, int due_level) const {
-    return active_.edge_in(e) && edge_level_[e] <= due_level ? level_step_[edge_level_[e]] : 0.0;
-  }
-  double cell_step(int c, int due_level) const { return cell_level_[c] <= due_level ? level_step_[cell_level_[c]] : 0.0; }
   // a stage's state before its implicit part: the thin films' momentum, the desingularised
   // velocity u and the depth h that part reads
   void settle_thin(double* Uc, double& u, double& h) const;
@@ -259,12 +259,15 @@ class Solver {
   std::vector<int> boundary_edges_;
   long last_active_ = 0;  // the cells of the last step's active set
   long last_updates_ = 0;  // what the last step added to active_cell_steps
-  // local time steps (empty without): per edge, the step its last flux allows; per cell, its
-  // edges' pressure parts of the bed source and the rest's factors (weight, grad w); the
-  // substep's start state; the levels; the active cells and edges by level, with the ends of
-  // each level's prefix; the step of each level
-  std::vector<double> edge_dt_, edge_pressure_, cell_bed_, Usub_;
+  // local time steps (empty without): per edge, the step its last flux allows and the flux its
+  // cells apply at each of the two stages until it is computed again (per unit length, the
+  // donor's draining factor in); the substep's start state; the levels; the active cells and
+  // edges by level, with the ends of each level's prefix; the step of each level
+  std::vector<double> edge_dt_, edge_applied_, Usub_;
   std::vector<unsigned char> cell_level_, edge_level_, level_scratch_;
+  // per cell (and the outside, last): its outflow is paid at once; per edge and stage: its
+  // stored flux's donor pays it at once
+  std::vector<unsigned char> lump_, edge_lumped_;
   std::vector<int> local_cells_, local_edges_;
   std::array<int, 8> local_cell_end_{}, local_edge_end_{};
   std::array<double, 8> level_step_{};
