@@ -20,10 +20,11 @@
 using namespace granfv;
 
 namespace {
-Scene short_scene(double end) {
+Scene short_scene(double end, int time_levels = 1) {
   Scene sc = read_scene(test::source_path("tests/data/cap_on_plain_chute.toml"));
   sc.end_time = end;
   sc.output_interval = 0.1;
+  sc.numerics.time_levels = time_levels;
   return sc;
 }
 std::vector<double> field(const std::string& vtu, const char* name) {
@@ -39,31 +40,33 @@ std::vector<double> field(const std::string& vtu, const char* name) {
 }  // namespace
 
 TEST(Restart, ContinuesBitwiseIdenticallyFromACheckpoint) {
-  RunOptions whole;
-  whole.output_directory = test::fresh_dir("restart_whole");
-  whole.quiet = true;
-  const RunSummary a = run_scene(short_scene(0.4), whole);
+  for (const int levels : {1, 3}) {  // global and local time steps
+    RunOptions whole;
+    whole.output_directory = test::fresh_dir("restart_whole" + std::to_string(levels));
+    whole.quiet = true;
+    const RunSummary a = run_scene(short_scene(0.4, levels), whole);
 
-  RunOptions first;
-  first.output_directory = test::fresh_dir("restart_split");
-  first.quiet = true;
-  const RunSummary b1 = run_scene(short_scene(0.2), first);
-  ASSERT_TRUE(std::filesystem::exists(b1.checkpoint));
-  RunOptions second = first;
-  second.restart = b1.checkpoint;
-  const RunSummary b2 = run_scene(short_scene(0.4), second);
+    RunOptions first;
+    first.output_directory = test::fresh_dir("restart_split" + std::to_string(levels));
+    first.quiet = true;
+    const RunSummary b1 = run_scene(short_scene(0.2, levels), first);
+    ASSERT_TRUE(std::filesystem::exists(b1.checkpoint));
+    RunOptions second = first;
+    second.restart = b1.checkpoint;
+    const RunSummary b2 = run_scene(short_scene(0.4, levels), second);
 
-  EXPECT_EQ(a.steps, b2.steps);
-  EXPECT_EQ(a.outputs_written, b2.outputs_written);
-  for (const char* name : {"h", "velocity", "h_max", "speed_max"}) {
-    const auto x = field(whole.output_directory + "/cap_on_plain_chute_0004.vtu", name);
-    const auto y = field(first.output_directory + "/cap_on_plain_chute_0004.vtu", name);
-    ASSERT_FALSE(x.empty());
-    ASSERT_EQ(x, y) << name;  // bitwise
+    EXPECT_EQ(a.steps, b2.steps);
+    EXPECT_EQ(a.outputs_written, b2.outputs_written);
+    for (const char* name : {"h", "velocity", "h_max", "speed_max"}) {
+      const auto x = field(whole.output_directory + "/cap_on_plain_chute_0004.vtu", name);
+      const auto y = field(first.output_directory + "/cap_on_plain_chute_0004.vtu", name);
+      ASSERT_FALSE(x.empty());
+      ASSERT_EQ(x, y) << name << ", " << levels << " time levels";  // bitwise
+    }
+    std::ifstream pvd(b2.pvd);
+    const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+    for (int k = 0; k <= 4; ++k) EXPECT_NE(text.find("cap_on_plain_chute_000" + std::to_string(k) + ".vtu"), std::string::npos);
   }
-  std::ifstream pvd(b2.pvd);
-  const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
-  for (int k = 0; k <= 4; ++k) EXPECT_NE(text.find("cap_on_plain_chute_000" + std::to_string(k) + ".vtu"), std::string::npos);
 }
 
 TEST(Restart, RefusesForeignAndCorruptCheckpoints) {
