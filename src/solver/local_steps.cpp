@@ -40,8 +40,7 @@ namespace {
 constexpr double bound_growth_allowed = 1.5;
 // Levels are smoothed over this many rings (assign_levels): with 3 levels the granular dam
 // break's relative L1 at 0.1 m is 1.61e-3 unsmoothed and 1.33e-3 over two rings (global steps
-// 1.32e-3), the dam chute's cell updates 0.42 and 0.45 of the global steps', 20 and 6 of its
-// macro steps taken again (docs/scheme.md)
+// 1.32e-3), the dam chute's cell updates 0.42 and 0.45 of the global steps' (docs/scheme.md)
 constexpr int smoothing_rings = 2;
 // A donor whose outflow over its edges' steps takes more than this share of its content pays an
 // edge computed now at once, not over its own steps until the edge's step ends (the SSP
@@ -104,10 +103,14 @@ void Solver<Model>::assign_levels(double finest) {
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = cells[k];
-    int touch = cell_level_[c];
+    int touch = cell_level_[c], coarsest = 0;
     for (int i = 0; i < 3; ++i)
-      if (const int e = faces_[c].edge[i]; active_.edge_in(e)) touch = std::min(touch, static_cast<int>(edge_level_[e]));
+      if (const int e = faces_[c].edge[i]; active_.edge_in(e)) {
+        touch = std::min(touch, static_cast<int>(edge_level_[e]));
+        coarsest = std::max(coarsest, static_cast<int>(edge_level_[e]));
+      }
     level_scratch_[c] = static_cast<unsigned char>(touch);
+    mixed_[c] = coarsest > touch;
   }
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) cell_level_[cells[k]] = level_scratch_[cells[k]];
@@ -132,6 +135,7 @@ double Solver<Model>::applied_share(int c, int i, int stage, int due_level) cons
   // what cell c applies of its local edge i's stored flux per unit of its own step: all of it,
   // but where c is the donor of a lumped flux: the edge's whole step when it is computed, none
   // after
+  if (!mixed_[c]) return 1.0;  // every edge at the cell's level
   const int e = faces_[c].edge[i];
   const std::size_t at = static_cast<std::size_t>(e) * 2 + stage;
   if (!edge_lumped_[at] || !(faces_[c].signed_len[i] * edge_applied_[at * NC] > 0.0)) return 1.0;
@@ -151,6 +155,15 @@ bool Solver<Model>::drain_local(int substep, int stage, const int* cells, int co
   for (int k = 0; k < count; ++k) {
     const int c = cells[k];
     const CellFaces& faces = faces_[c];
+    const double content = U_[c] * faces.area;
+    if (!mixed_[c]) {  // every edge at the cell's level: compute_drain_factors with its step
+      Lanes part = {0.0, 0.0, 0.0, 0.0};
+      for (int i = 0; i < 3; ++i) part[i] = faces.signed_len[i] * flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
+      part = part > 0.0 ? part : 0.0;
+      const double out = (part[0] + part[1] + part[2]) * level_step_[cell_level_[c]];
+      drain_[c] = out > content ? content / out : 1.0;
+      continue;
+    }
     const int cell_steps_left = 1 << cell_level_[c];  // the cell's step in finest steps
     double fresh = 0.0, owed = 0.0, owed_now = 0.0;
     for (int i = 0; i < 3; ++i) {
@@ -170,11 +183,10 @@ bool Solver<Model>::drain_local(int substep, int stage, const int* cells, int co
         }
       }
     }
-    const double content = U_[c] * faces.area;
     if (owed_now > content * (1.0 + 1e-12)) short_of_content = true;
     const double room = std::max(0.0, content - owed);
     drain_[c] = fresh > room ? room / fresh : 1.0;
-    lump_[c] = fresh + owed > lump_share * content;
+    lump_[c] = fresh + owed > lump_share * content;  // (read only beside a coarser edge)
   }
   return !short_of_content;
 }

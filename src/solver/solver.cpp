@@ -88,6 +88,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
     edge_level_.assign(mesh_.n_edges, 0);
     level_scratch_.assign(n, 0);
     lump_.assign(n + 1, 0);
+    mixed_.assign(n, 0);
     edge_lumped_.assign(2 * static_cast<std::size_t>(mesh_.n_edges), 0);
   }
   cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);

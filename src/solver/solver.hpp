@@ -268,6 +268,7 @@ class Solver {
   // per cell (and the outside, last): its outflow is paid at once; per edge and stage: its
   // stored flux's donor pays it at once
   std::vector<unsigned char> lump_, edge_lumped_;
+  std::vector<unsigned char> mixed_;  // per cell: it has an edge of a coarser level than its own
   std::vector<int> local_cells_, local_edges_;
   std::array<int, 8> local_cell_end_{}, local_edge_end_{};
   std::array<double, 8> level_step_{};
