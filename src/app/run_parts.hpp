@@ -6,6 +6,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <unistd.h>
 #include <vector>
 
@@ -179,7 +180,14 @@ inline std::vector<double> output_schedule(const Scene& sc) {
   t.push_back(0.0);
   t.push_back(sc.end_time);
   const long n = std::lround(std::floor(sc.end_time / sc.output_interval + 1e-9));
-  for (long k = 1; k <= n; ++k) t.push_back(std::min(sc.end_time, k * sc.output_interval));
+  // k * interval to 15 significant digits: the grid's times are the decimals a user types
+  // (3 * 0.05 is 0.15000000000000002, and a run ended at 0.15 would otherwise stop an ulp off
+  // the grid that the same run raised to a later end passes: not the same bits after a restart)
+  for (long k = 1; k <= n; ++k) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.15g", k * sc.output_interval);
+    t.push_back(std::min(sc.end_time, std::strtod(text, nullptr)));
+  }
   std::sort(t.begin(), t.end());
   std::vector<double> out;
   for (double x : t)

@@ -20,10 +20,10 @@
 using namespace granfv;
 
 namespace {
-Scene short_scene(double end, int time_levels = 1) {
+Scene short_scene(double end, int time_levels = 1, double output_interval = 0.1) {
   Scene sc = read_scene(test::source_path("tests/data/cap_on_plain_chute.toml"));
   sc.end_time = end;
-  sc.output_interval = 0.1;
+  sc.output_interval = output_interval;
   sc.numerics.time_levels = time_levels;
   return sc;
 }
@@ -66,6 +66,28 @@ TEST(Restart, ContinuesBitwiseIdenticallyFromACheckpoint) {
     std::ifstream pvd(b2.pvd);
     const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
     for (int k = 0; k <= 4; ++k) EXPECT_NE(text.find("cap_on_plain_chute_000" + std::to_string(k) + ".vtu"), std::string::npos);
+  }
+}
+
+TEST(Restart, ARunEndedOnTheOutputGridContinuesBitwiseWhenItsEndIsRaised) {
+  // 3 * 0.05 is 0.15000000000000002 in doubles: the grid's times are rounded to the decimals a
+  // user types, so a run ended at 0.15 stops where the run to 0.3 passes
+  RunOptions whole;
+  whole.output_directory = test::fresh_dir("restart_grid_whole");
+  whole.quiet = true;
+  run_scene(short_scene(0.3, 1, 0.05), whole);
+  RunOptions first;
+  first.output_directory = test::fresh_dir("restart_grid_split");
+  first.quiet = true;
+  const RunSummary b1 = run_scene(short_scene(0.15, 1, 0.05), first);
+  RunOptions second = first;
+  second.restart = b1.checkpoint;
+  run_scene(short_scene(0.3, 1, 0.05), second);
+  for (const char* name : {"h", "velocity"}) {
+    const auto x = field(whole.output_directory + "/cap_on_plain_chute_0006.vtu", name);
+    const auto y = field(first.output_directory + "/cap_on_plain_chute_0006.vtu", name);
+    ASSERT_FALSE(x.empty());
+    EXPECT_EQ(x, y) << name;
   }
 }
 
