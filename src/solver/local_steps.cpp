@@ -333,6 +333,12 @@ double Solver<Model>::local_step(double dt_max) {
     for (auto& b : budget_) b = CellBudget{};
   long updates = 0;
   double outflow = 0.0;
+  auto retake = [&] {  // the macro step again as one global step, from its start
+    U_ = U0_;
+    primitives_current_ = false;
+    ++local_retakes;
+    return global_step(dt_max);
+  };
   for (int k = 0; k < substeps; ++k) {
     const int due = k == 0 ? levels - 1 : std::countr_zero(static_cast<unsigned>(k));
     const int nc = local_cell_end_[due], ne = local_edge_end_[due];
@@ -346,7 +352,7 @@ double Solver<Model>::local_step(double dt_max) {
         for (int v = 0; v < NC; ++v) Usub_[static_cast<std::size_t>(v) * n + cells[j]] = U_[static_cast<std::size_t>(v) * n + cells[j]];
     }
     for (int stage = 0; stage < 2; ++stage) {
-      stage_time_ = time + (k + stage) * finest;  // the boundary edges' (level 0)
+      stage_time_ = time + (k + stage) * finest;  // the finest cells' (no boundary kind reads it)
       if (k > 0 || stage > 0) {
         { PhaseClock clock(times.seconds[1]); reconstruct(cells, nc); }
         bool outgrown = false;
@@ -357,20 +363,15 @@ double Solver<Model>::local_step(double dt_max) {
             for (int j = 0; j < ne && !outgrown; ++j)
               outgrown = edge_dt_[edges[j]] * bound_growth_allowed < level_step_[edge_level_[edges[j]]];
         }
-        if (outgrown) {  // the macro step again as one global step, from its start
-          U_ = U0_;
-          primitives_current_ = false;
-          ++local_retakes;
-          return global_step(dt_max);
-        }
+        if (outgrown) return retake();
       }
+      bool drained;  // false: a cell owes more than it holds
+      {
+        PhaseClock clock(times.seconds[3]);
+        drained = drain_local(k, stage, cells, nc, due);
+      }
+      if (!drained) return retake();
       PhaseClock clock(times.seconds[3]);
-      if (!drain_local(k, stage, cells, nc, due)) {  // a cell owes more than it holds
-        U_ = U0_;
-        primitives_current_ = false;
-        ++local_retakes;
-        return global_step(dt_max);
-      }
       apply_local(stage, edges, ne);
       for (int e : boundary_edges_) {  // stage_outflow: what the due cells pay out at this stage
         const int c = mesh_.edge_cells[e][0];
