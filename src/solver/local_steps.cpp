@@ -18,7 +18,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/error.hpp"
@@ -116,18 +115,17 @@ void Solver<Model>::assign_levels(double finest) {
   for (int k = 0; k < na; ++k) cell_level_[cells[k]] = level_scratch_[cells[k]];
   // the substeps' lists: a prefix of the cells sorted by level, of the edges sorted by level
   // (stable counting sorts: the active lists' order within a level)
-  std::array<int, SchemeOptions::max_time_levels + 1> count{};
-  for (int k = 0; k < na; ++k) ++count[cell_level_[cells[k]] + 1];
-  for (int m = 0; m < levels; ++m) count[m + 1] += count[m];
-  for (int m = 0; m < levels; ++m) local_cell_end_[m] = count[m + 1];
-  local_cells_.resize(na);
-  for (int k = 0; k < na; ++k) local_cells_[count[cell_level_[cells[k]]]++] = cells[k];
-  count.fill(0);
-  for (int k = 0; k < nae; ++k) ++count[edge_level_[edges[k]] + 1];
-  for (int m = 0; m < levels; ++m) count[m + 1] += count[m];
-  for (int m = 0; m < levels; ++m) local_edge_end_[m] = count[m + 1];
-  local_edges_.resize(nae);
-  for (int k = 0; k < nae; ++k) local_edges_[count[edge_level_[edges[k]]]++] = edges[k];
+  auto sort_by_level = [levels](const std::vector<int>& items, const std::vector<unsigned char>& level,
+                                std::vector<int>& sorted, std::array<int, 8>& ends) {
+    std::array<int, SchemeOptions::max_time_levels + 1> count{};
+    for (const int x : items) ++count[level[x] + 1];
+    for (int m = 0; m < levels; ++m) count[m + 1] += count[m];
+    for (int m = 0; m < levels; ++m) ends[m] = count[m + 1];
+    sorted.resize(items.size());
+    for (const int x : items) sorted[count[level[x]]++] = x;
+  };
+  sort_by_level(cells, cell_level_, local_cells_, local_cell_end_);
+  sort_by_level(edges, edge_level_, local_edges_, local_edge_end_);
 }
 
 template <FlowModel Model>
@@ -250,20 +248,7 @@ void Solver<Model>::update_local(int stage, const int* cells, int count, int due
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k)
       std::copy_n(&next_[static_cast<std::size_t>(cells[k]) * NS], NS, &cell_[static_cast<std::size_t>(cells[k]) * NS]);
-    if (bad) {
-      int first = n;
-      for (int k = 0; k < count; ++k) {
-        const int c = cells[k];
-        bool cell_bad = U_[c] < 0.0;
-        for (int v = 0; v < NC; ++v) cell_bad = cell_bad || !std::isfinite(U_[static_cast<std::size_t>(v) * n + c]);
-        if (cell_bad) first = std::min(first, c);
-      }
-      std::ostringstream s;
-      s << "state (";
-      for (int v = 0; v < NC; ++v) s << (v ? ", " : "") << U_[static_cast<std::size_t>(v) * n + first];
-      s << ") is " << (U_[first] < 0.0 ? "negative in depth" : "not finite") << " (local time steps)";
-      fail(first, s.str());
-    }
+    if (bad) report_bad_state(U_.data());  // (the cells not updated hold their good states)
   } else {
     (void)stage, (void)cells, (void)count, (void)due_level;
     throw std::logic_error("local time steps are built for the dry model only");

@@ -191,6 +191,8 @@ class Solver {
   bool store_state(int c, const double* Uc, double* Uout) const;
   // whether a cell of this depth before its implicit part gets limit_thin_speed
   bool speed_limited(double h) const { return h >= options_.dry_depth && h < options_.speed_limit_depth; }
+  // where an update stored a bad state: fail() at the lowest such cell (distributed: record it)
+  void report_bad_state(const double* U);
   // returns the area integral of the implicit change of the transported fraction
   double update(const double* Ustage, const double* U0, double a0, double dt, double* Uout);
   void ghost(const double* P, int e, double* G) const;

@@ -91,8 +91,31 @@ inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const dou
 }
 
 template <FlowModel Model>
-double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
+void Solver<Model>::report_bad_state(const double* U) {
+  // the lowest cell whose state is bad: fail() there, or distributed (only an owned cell's state
+  // counts, a ghost's is received again) record it, and the step ends on every rank
+  // (Solver::step)
   const int n = mesh_.n_cells;
+  const unsigned char* owned = decomposition_ ? decomposition_->owned.data() : nullptr;
+  for (int c = 0; c < n; ++c) {
+    if (owned && !owned[c]) continue;
+    bool cell_bad = U[c] < 0.0;
+    for (int v = 0; v < NC; ++v) cell_bad = cell_bad || !std::isfinite(U[static_cast<std::size_t>(v) * n + c]);
+    if (cell_bad) {
+      std::ostringstream s;
+      s << "state (";
+      for (int v = 0; v < NC; ++v) s << (v ? ", " : "") << U[static_cast<std::size_t>(v) * n + c];
+      s << ") is " << (U[c] < 0.0 ? "negative in depth" : "not finite");
+      if (!exchange_) fail(c, s.str());
+      bad_cell_ = c;
+      bad_message_ = failure_message(c, s.str());
+      return;
+    }
+  }
+}
+
+template <FlowModel Model>
+double Solver<Model>::update(const double* Ustage, const double* U0, double a0, double dt, double* Uout) {
   constexpr int frac = Model::fraction_component >= 0 ? Model::fraction_component : 0;
   bool bad = false;
   double source = 0.0;
@@ -161,33 +184,15 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
     }
   }
   cell_.swap(next_);
-  if (bad) {
-    // distributed: only an owned cell's state counts (a ghost's is received again), and the
-    // step ends on every rank (Solver::step)
-    const unsigned char* owned = decomposition_ ? decomposition_->owned.data() : nullptr;
-    for (int c = 0; c < n; ++c) {
-      if (owned && !owned[c]) continue;
-      bool cell_bad = Uout[c] < 0.0;
-      for (int v = 0; v < NC; ++v) cell_bad = cell_bad || !std::isfinite(Uout[static_cast<std::size_t>(v) * n + c]);
-      if (cell_bad) {
-        std::ostringstream s;
-        s << "state (";
-        for (int v = 0; v < NC; ++v) s << (v ? ", " : "") << Uout[static_cast<std::size_t>(v) * n + c];
-        s << ") is " << (Uout[c] < 0.0 ? "negative in depth" : "not finite");
-        if (!exchange_) fail(c, s.str());
-        bad_cell_ = c;
-        bad_message_ = failure_message(c, s.str());
-        break;
-      }
-    }
-  }
+  if (bad) report_bad_state(Uout);
   return source;
 }
 
 
 #define GRANFV_INSTANTIATE(M) \
   template void Solver<M>::limit_thin_speed(int, double*) const; \
-  template double Solver<M>::update(const double*, const double*, double, double, double*);
+  template double Solver<M>::update(const double*, const double*, double, double, double*); \
+  template void Solver<M>::report_bad_state(const double*);
 GRANFV_EACH_MODEL(GRANFV_INSTANTIATE)
 #undef GRANFV_INSTANTIATE
 
