@@ -6,7 +6,7 @@
 //   MESHING: [--trust-geo] [--mesh-time-limit S] [--max-triangles N] (mesh/geo_guard.hpp, mesh/mesh_process.hpp)
 //   granfv bench [--model dry|mixture] [--cells N] [--steps N] [--threads N] [--order 1|2] [--limiter L] [--json FILE]
 //   granfv verify [CASE] [--size H] [--variant NAME] [--limiter L] [--dry-depth D] [--speed-limit-depth D]
-//                 [--desingularisation-depth D] [--threads N] [--csv]
+//                 [--desingularisation-depth D] [--cfl C] [--time-levels L] [--threads N] [--csv]
 //                 [--cells-out CSV] [--list]
 //   granfv verify consistency [--model dry|mixture] [--size H] [--variant NAME] [--limiter L] [--csv]
 //   granfv verify release [--variant NAME] [--limiter L]
@@ -200,20 +200,26 @@ verification::Variant variant_with(const std::string& variant, const std::string
   return v;
 }
 
+// a verify run's overrides of the case's scheme (negative: the case's own)
+struct VerifyOverrides {
+  double dry_depth = -1, speed_limit_depth = -1, desingularisation_depth = -1, cfl = -1;
+  int time_levels = 1;
+};
+
 int command_verify(const std::string& name, double size, const std::string& variant, const std::string& limiter,
-                   double dry_depth, double speed_limit_depth, double desingularisation_depth, int time_levels,
-                   bool csv, const std::string& cells_csv) {
+                   const VerifyOverrides& set, bool csv, const std::string& cells_csv) {
   using namespace verification;
   const CaseInfo& info = find_case(name);
   Variant v = variant_with(variant, limiter);
   v.options = case_options(name, v.options);
-  if (dry_depth >= 0) v.options.dry_depth = dry_depth;
-  if (speed_limit_depth >= 0) v.options.speed_limit_depth = speed_limit_depth;
-  if (desingularisation_depth >= 0) v.options.desingularisation_depth = desingularisation_depth;
-  if (time_levels > 1 && v.options.time_integrator != TimeIntegrator::ssp_rk2)
+  if (set.dry_depth >= 0) v.options.dry_depth = set.dry_depth;
+  if (set.speed_limit_depth >= 0) v.options.speed_limit_depth = set.speed_limit_depth;
+  if (set.desingularisation_depth >= 0) v.options.desingularisation_depth = set.desingularisation_depth;
+  if (set.cfl > 0) v.options.cfl = set.cfl;
+  if (set.time_levels > 1 && v.options.time_integrator != TimeIntegrator::ssp_rk2)
     throw InputError("command line", "verify --time-levels", "local time steps need a variant with the ssp_rk2 integrator (" + v.name + " has " +
                                           to_string(v.options.time_integrator) + ")");
-  v.options.time_levels = time_levels;
+  v.options.time_levels = set.time_levels;
   const CaseResult r = run_case(name, size > 0 ? size : info.default_size, v.options, cells_csv);
   if (csv) {
     std::printf("case,variant,size,cells,steps,simulated_time,wall_s,l1,linf,front_error,front_cells,min_depth,mass_change\n");
@@ -480,8 +486,8 @@ int run_command(int argc, char** argv) {
 
   auto* verify = app.add_subcommand("verify", "run a verification case against its exact solution (docs/accuracy.md)");
   std::string verify_case, verify_variant = verification::variants().front().name;
-  double verify_size = 0, verify_dry_depth = -1, verify_speed_limit_depth = -1, verify_desingularisation_depth = -1;
-  int verify_time_levels = 1;
+  double verify_size = 0;
+  VerifyOverrides verify_set;
   bool verify_csv = false, verify_list = false;
   std::string verify_cells, verify_model = "mixture", verify_limiter;
   verify->add_option("case", verify_case, "the case (--list names them)");
@@ -490,11 +496,12 @@ int run_command(int argc, char** argv) {
       ->check(CLI::IsMember({"minmod", "barth_jespersen", "none"}));
   verify->add_option("--size", verify_size, "triangle size [m] (default: the case's)")->check(CLI::Range(1e-4, 10.0));
   verify->add_option("--variant", verify_variant, "scheme variant (--list names them)");
-  verify->add_option("--dry-depth", verify_dry_depth, "[numerics] dry_depth [m] for this run (default: the case's film depth, or the scheme's)");
-  verify->add_option("--speed-limit-depth", verify_speed_limit_depth, "[numerics] speed_limit_depth [m] for this run (0: off)");
-  verify->add_option("--desingularisation-depth", verify_desingularisation_depth,
+  verify->add_option("--dry-depth", verify_set.dry_depth, "[numerics] dry_depth [m] for this run (default: the case's film depth, or the scheme's)");
+  verify->add_option("--speed-limit-depth", verify_set.speed_limit_depth, "[numerics] speed_limit_depth [m] for this run (0: off)");
+  verify->add_option("--desingularisation-depth", verify_set.desingularisation_depth,
                      "[numerics] desingularisation_depth [m] for this run (0: u = q/h wherever h > 0)");
-  verify->add_option("--time-levels", verify_time_levels, "[numerics] time_levels for this run (local time steps; 1: off)")
+  verify->add_option("--cfl", verify_set.cfl, "[numerics] cfl for this run (default: the variant's)")->check(CLI::Range(1e-3, 1.0));
+  verify->add_option("--time-levels", verify_set.time_levels, "[numerics] time_levels for this run (local time steps; 1: off)")
       ->check(CLI::Range(1, SchemeOptions::max_time_levels));
   verify->add_option("--threads", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::Range(0, 4096));
   verify->add_flag("--csv", verify_csv, "print a CSV header and row");
@@ -555,8 +562,7 @@ int run_command(int argc, char** argv) {
       if (verify_case == "consistency")
         return command_consistency(verify_model, verify_size > 0 ? verify_size : 0.05, verify_variant, verify_limiter,
                                    verify_csv);
-      return command_verify(verify_case, verify_size, verify_variant, verify_limiter, verify_dry_depth,
-                            verify_speed_limit_depth, verify_desingularisation_depth, verify_time_levels, verify_csv,
+      return command_verify(verify_case, verify_size, verify_variant, verify_limiter, verify_set, verify_csv,
                             verify_cells);
     }
     if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_limiter, bench_json);

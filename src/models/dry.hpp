@@ -117,21 +117,27 @@ struct DryModel {
     S[HV] = 0.0;
   }
 
-  // Implicit part over dt: the basal law's friction on the tentative momentum q* with the normal
-  // load N = h (g cos zeta + kappa u²) (models/basal_laws.hpp; Coulomb: q = 0 if |q*| <= P, else
-  // q* (1 - P/|q*|), P = dt tan(delta) N). T: double, or a Batch of cells (common/batch.hpp).
+  // Implicit part over dt: the basal law's friction on the tentative momentum q* (models/basal_laws.hpp;
+  // Coulomb: q = 0 if |q*| <= P, else q* (1 - P/|q*|), P = dt tan(delta) N). The normal load
+  // N = h (g cos zeta + kappa u²) is the stage's input state's (U_stage, conserved), as an
+  // explicit source's would be: over an SSP-RK2 step the two stages' loads, from U0 and U1, then
+  // average as the trapezoidal rule and the step is second order in time (the load of the
+  // tentative state, both near the step's end, was first order: docs/scheme.md, "Time").
+  // T: double, or a Batch of cells (common/batch.hpp).
   template <class T>
-  void implicit_step(T* U, T u, T cos_zeta, T kappa, double dt) const {
+  void implicit_step(T* U, const T* U_stage, T cos_zeta, T kappa, double dt) const {
     const T h = U[H];
-    const T normal = lanes::max(0.0, h * (param.gravity * cos_zeta + kappa * u * u));
+    const T h_stage = U_stage[H];
+    const T u_stage = h_stage > 0.0 ? U_stage[HU] / h_stage : 0.0;
+    const T normal = lanes::max(0.0, h_stage * (param.gravity * cos_zeta + kappa * u_stage * u_stage));
     T qx = U[HU], qy = U[HV];
     with_basal_law(param.basal_law, [&]<class Law>() { Law::apply(qx, qy, h, normal, dt, basal); });
     const auto empty = h <= 0.0;
     U[HU] = empty ? 0.0 : qx;
     U[HV] = empty ? 0.0 : qy;
   }
-  void implicit_step(double* U, double u, const SlopeGeometry& s, double dt) const {
-    implicit_step<double>(U, u, s.cos_zeta, s.kappa, dt);
+  void implicit_step(double* U, const double* U_stage, const SlopeGeometry& s, double dt) const {
+    implicit_step<double>(U, U_stage, s.cos_zeta, s.kappa, dt);
   }
 };
 

@@ -211,38 +211,46 @@ struct MixtureModel {
   // Implicit step over tau: the dilatancy source on m_s (relaxing phi towards phi_eq, never
   // past it, and within (0, 1)), the linear drag k_fb (1 - phi) u (implicit), then Coulomb
   // friction as the projection q = 0 if |q*| <= tau mu_s N, else q* (1 - tau mu_s N / |q*|).
-  // T: double, or a Batch of cells (the solver's; common/batch.hpp).
+  // The closure (gdot, tan psi, phi_eq, sigma_e, mu_s) and the normal load N are the stage's
+  // input state's (U_stage, conserved), as explicit sources' would be: over an SSP-RK2
+  // step the two stages' rates, from U0 and U1, then average as the trapezoidal rule (second
+  // order in time; the dry model's normal load likewise, docs/scheme.md "Time"). The drag and the
+  // projection act on the tentative state. T: double, or a Batch of cells (common/batch.hpp).
   template <class T>
-  void implicit_step(T* U, T, T cos_zeta, T kappa, double tau) const {
+  void implicit_step(T* U, const T* U_stage, T cos_zeta, T kappa, double tau) const {
     const T m = U[M];
     const T h = depth(U);
     const T phi = lanes::clamp(U[MS] / (param.solid_density * h), 0.0, 1.0);
     const T inverse_m = 1.0 / m;
-    // |q| once, beside the division: the speed and, after the drag, the Coulomb projection use it
     const T momentum = lanes::sqrt(U[MU] * U[MU] + U[MV] * U[MV]);
-    const T u = U[MU] * inverse_m, speed = momentum * inverse_m;
-    const BasicMixtureClosure<T> c = closure(h, speed, phi, cos_zeta);
+    const T h_stage = depth(U_stage);
+    const T phi_stage = h_stage > 0.0 ? lanes::clamp(U_stage[MS] / (param.solid_density * h_stage), 0.0, 1.0) : 0.0;
+    const T inverse_m_stage = U_stage[M] > 0.0 ? 1.0 / U_stage[M] : 0.0;
+    const T u_stage = U_stage[MU] * inverse_m_stage;
+    const T speed_stage = lanes::sqrt(U_stage[MU] * U_stage[MU] + U_stage[MV] * U_stage[MV]) * inverse_m_stage;
+    const BasicMixtureClosure<T> c = closure(h_stage, speed_stage, phi_stage, cos_zeta);
     T ms = U[MS];
     if (param.dilatancy_k1 != 0.0) {
       // dilatancy: d m_s/dt = -(rho_s rho_f~ / rho) h gdot tan psi (h gdot = 3 |u|, but in a layer
       // thinner than 3 grain diameters)
-      const T rho = density(phi);
-      const T coefficient = -(param.solid_density * phi * param.fluid_density / rho);
-      const T rate = param.grain_diameter > 0.0 ? coefficient * (h * c.shear_rate) * c.tan_psi
-                                                : coefficient * 3.0 * speed * c.tan_psi;
+      const T rho = density(phi_stage);
+      const T coefficient = -(param.solid_density * phi_stage * param.fluid_density / rho);
+      const T rate = param.grain_diameter > 0.0 ? coefficient * (h_stage * c.shear_rate) * c.tan_psi
+                                                : coefficient * 3.0 * speed_stage * c.tan_psi;
       T phi_new = solid_fraction(m, U[MS] + tau * rate);
       const T target = lanes::clamp(c.phi_eq, 1e-3, 1.0 - 1e-3);
       const auto dilating = c.tan_psi > 0.0, contracting = c.tan_psi < 0.0;
       phi_new = (dilating & (phi_new < target)) | (contracting & (phi_new > target)) ? target : phi_new;
       phi_new = lanes::clamp(phi_new, 1e-3, 1.0 - 1e-3);
       phi_new = (dilating & (phi_new > phi)) | (contracting & (phi_new < phi)) ? phi : phi_new;  // never the wrong way
-      ms = speed > 0.0 ? m * param.solid_density * phi_new / density(phi_new) : ms;
+      ms = speed_stage > 0.0 ? m * param.solid_density * phi_new / density(phi_new) : ms;
     }
     // drag, implicit: q = q* / (1 + tau k_fb (1 - phi) / m)
     const T drag = 1.0 / (1.0 + tau * param.drag_coefficient * (1.0 - phi) * inverse_m);
     T qx = U[MU] * drag, qy = U[MV] * drag;
     // Coulomb friction
-    const T normal = lanes::max(0.0, c.effective_stress + (param.solid_density - param.fluid_density) * kappa * h * phi * u * u);
+    const T normal = lanes::max(0.0, c.effective_stress + (param.solid_density - param.fluid_density) * kappa * h_stage *
+                                         phi_stage * u_stage * u_stage);
     coulomb_projection(qx, qy, drag * momentum, tau * c.friction * normal);
     // no material: no momentum
     const auto wet = m > 0.0;
@@ -250,8 +258,8 @@ struct MixtureModel {
     U[MU] = wet ? qx : 0.0;
     U[MV] = wet ? qy : 0.0;
   }
-  void implicit_step(double* U, double u, const SlopeGeometry& s, double tau) const {
-    implicit_step<double>(U, u, s.cos_zeta, s.kappa, tau);
+  void implicit_step(double* U, const double* U_stage, const SlopeGeometry& s, double tau) const {
+    implicit_step<double>(U, U_stage, s.cos_zeta, s.kappa, tau);
   }
 
   // model fields for the outputs (SPEC §3.2): lambda = p_bed / (rho g h c) (0: depleted pore

@@ -31,7 +31,7 @@ concept FlowModel = requires(const M model, const double* P, const double* Uc, d
   { model.bulk_density(P) } -> std::convertible_to<double>;  // kg/m³, for loads and pressures
   { model.force_density() } -> std::convertible_to<double>;  // momentum terms times area -> newtons
   model.explicit_source(Uc, slope, F);                  // momentum sources but the bed's
-  model.implicit_step(U, x, slope, x);                  // friction and closures over a step
+  model.implicit_step(U, Uc, slope, x);                 // friction, closures over a step (Uc: the stage's input)
   model.outputs(P, slope, F);
 };
 

@@ -228,8 +228,9 @@ void Solver<Model>::update_local(int stage, const int* cells, int count, int due
         const double length = applied_share(c, i, stage, due_level) * faces.signed_len[i];
         for (int v = 0; v < NC; ++v) acc[v] += length * F[v];
       }
-      double Ue[NC], S[NC];
-      load<NC>(U_.data(), c, n, Ue);
+      double Ue[NC], Us[NC], S[NC];
+      load<NC>(U_.data(), c, n, Us);
+      for (int v = 0; v < NC; ++v) Ue[v] = Us[v];
       model_.explicit_source(Ue, slope_[c], S);
       for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
       Ue[Model::momentum_x] += dt * bed_source_[2 * c];
@@ -237,9 +238,8 @@ void Solver<Model>::update_local(int stage, const int* cells, int count, int due
       if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;  // round-off (explicit_stage)
       double Uc[NC];
       for (int v = 0; v < NC; ++v) Uc[v] = stage == 0 ? Ue[v] : a0 * Usub_[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
-      double u, h;
-      settle_thin(Uc, u, h);
-      model_.implicit_step(Uc, u, slope_[c].cos_zeta, slope_[c].kappa, (1.0 - a0) * dt);
+      const double h = settle_thin(Uc);
+      model_.implicit_step(Uc, Us, slope_[c].cos_zeta, slope_[c].kappa, (1.0 - a0) * dt);
       if (speed_limited(h)) limit_thin_speed(c, Uc);
       if (!store_state(c, Uc, U_.data())) bad = true;
       cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);

@@ -151,9 +151,8 @@ class Solver {
   // what cell c applies of its local edge i's stored flux per unit of its own step
   double applied_share(int c, int i, int stage, int due_level) const;
   void budget_local(int stage, int due_level);
-  // a stage's state before its implicit part: the thin films' momentum, the desingularised
-  // velocity u and the depth h that part reads
-  void settle_thin(double* Uc, double& u, double& h) const;
+  // a stage's state before its implicit part: the thin films' momentum; returns the depth
+  double settle_thin(double* Uc) const;
   // from_outside: the state was set from outside since the last build (every cell may hold
   // material); freeze: leave out films at rest far from moving or thick material (docs/scheme.md)
   void build_active_set(const double* U, bool from_outside, bool freeze);
@@ -183,10 +182,10 @@ class Solver {
   // outgoing edges' fraction fluxes toward its cell fraction (in flux_): for every active cell
   // without draining (with it, compute_drain_factors does it; limit_fraction, below)
   void compute_fraction_limits(const double* U, double dt);
-  // A stage's update of active cell k before its implicit part: Uc, and the velocity u and the
-  // depth h that part reads.
-  void explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc, double& u,
-                      double& h) const;
+  // A stage's update of active cell k before its implicit part: Uc, and its input state Us;
+  // returns Uc's depth.
+  double explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc,
+                        double* Us) const;
   // A stage's output of cell c into Uout; false where it is not finite or negative in depth.
   bool store_state(int c, const double* Uc, double* Uout) const;
   // whether a cell of this depth before its implicit part gets limit_thin_speed

@@ -71,23 +71,21 @@ inline void Solver<Model>::store_primitives(int c, const double* P, double Y, do
 }
 
 template <FlowModel Model>
-inline void Solver<Model>::settle_thin(double* Uc, double& u, double& h) const {
-  // what the implicit part needs
-  h = model_.depth(Uc);
+inline double Solver<Model>::settle_thin(double* Uc) const {
+  // a film thinner than the dry depth does not move; a thin layer's momentum is its desingularised
+  // velocity's; returns the depth
+  const double h = model_.depth(Uc);
   const double M = model_.inertial_mass(Uc);
-  u = 0.0;
   if (h > 0.0 && M > 0.0) {
-    if (h < options_.dry_depth) {  // a film thinner than the dry depth does not move
+    if (h < options_.dry_depth) {
       Uc[Model::momentum_x] = Uc[Model::momentum_y] = 0.0;
-    } else {
+    } else if (h * h * h * h < eps4_) {
       const double factor = velocity_factor(h, M);
-      u = Uc[Model::momentum_x] * factor;
-      if (h * h * h * h < eps4_) {  // thin layer: momentum from the desingularised velocity
-        Uc[Model::momentum_y] *= factor * M;
-        Uc[Model::momentum_x] = M * u;
-      }
+      Uc[Model::momentum_y] *= factor * M;
+      Uc[Model::momentum_x] = M * (Uc[Model::momentum_x] * factor);
     }
   }
+  return h;
 }
 
 template <FlowModel Model>

@@ -55,8 +55,8 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
 }
 
 template <FlowModel Model>
-inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc,
-                                          double& u, double& h) const {
+inline double Solver<Model>::explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt,
+                                            double* Uc, double* Us) const {
   const int n = mesh_.n_cells;
   const int c = active_.cells()[k];
   const int na = static_cast<int>(active_.cells().size());
@@ -74,7 +74,8 @@ inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const dou
     for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
   }
   double Ue[NC], S[NC];
-  load<NC>(Ustage, c, n, Ue);
+  load<NC>(Ustage, c, n, Us);
+  for (int v = 0; v < NC; ++v) Ue[v] = Us[v];
   model_.explicit_source(Ue, slope_[c], S);
   for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
   Ue[Model::momentum_x] += dt * bed_source_[2 * c];
@@ -87,7 +88,7 @@ inline void Solver<Model>::explicit_stage(int k, const double* Ustage, const dou
   } else {
     for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
   }
-  settle_thin(Uc, u, h);
+  return settle_thin(Uc);
 }
 
 template <FlowModel Model>
@@ -123,17 +124,18 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
   // The implicit part (friction, drag: models) acts on the stage's output, over the weight
   // tau = (1 - a0) dt this stage carries: then a state whose driving stress stays below the
   // Coulomb bound comes exactly to rest, which a projection of E(U) alone, averaged with U0,
-  // never reaches.
+  // never reaches. It reads the stage's input state too: the models' normal loads and closures
+  // are that state's.
   const double tau = (1.0 - a0) * dt;
   constexpr int W = Model::implicit_step_lanes;
   if constexpr (W == 1) {
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
     for (int k = 0; k < na; ++k) {
       const int c = active_.cells()[k];
-      double Uc[NC], u, h;
-      explicit_stage(k, Ustage, U0, a0, dt, Uc, u, h);
+      double Uc[NC], Us[NC];
+      const double h = explicit_stage(k, Ustage, U0, a0, dt, Uc, Us);
       const double before = Uc[frac];
-      model_.implicit_step(Uc, u, slope_[c].cos_zeta, slope_[c].kappa, tau);
+      model_.implicit_step(Uc, Us, slope_[c].cos_zeta, slope_[c].kappa, tau);
       if constexpr (has_fraction) source += (Uc[frac] - before) * faces_[c].area;
       if (speed_limited(h)) limit_thin_speed(c, Uc);
       if (!store_state(c, Uc, Uout)) bad = true;
@@ -147,19 +149,18 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
 #pragma omp parallel for schedule(static) reduction(|| : bad) reduction(+ : source)
     for (int j = 0; j < n_batches; ++j) {
       const int first = j * W, count = std::min(W, na - first);
-      CellLanes Ub[NC] = {}, ub = {}, cos_zeta = {}, kappa = {};
+      CellLanes Ub[NC] = {}, Usb[NC] = {}, cos_zeta = {}, kappa = {};
       double depth_before[W];
       for (int l = 0; l < count; ++l) {
         const int c = active_.cells()[first + l];
-        double Uc[NC], u;
-        explicit_stage(first + l, Ustage, U0, a0, dt, Uc, u, depth_before[l]);
-        for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, Uc[v]);
-        lanes::set(ub, l, u);
+        double Uc[NC], Us[NC];
+        depth_before[l] = explicit_stage(first + l, Ustage, U0, a0, dt, Uc, Us);
+        for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, Uc[v]), lanes::set(Usb[v], l, Us[v]);
         lanes::set(cos_zeta, l, slope_[c].cos_zeta);
         lanes::set(kappa, l, slope_[c].kappa);
       }
       const CellLanes before = Ub[frac];
-      model_.implicit_step(Ub, ub, cos_zeta, kappa, tau);
+      model_.implicit_step(Ub, Usb, cos_zeta, kappa, tau);
       for (int l = 0; l < count; ++l) {
         const int c = active_.cells()[first + l];
         if constexpr (has_fraction) source += (lanes::get(Ub[frac], l) - lanes::get(before, l)) * faces_[c].area;

@@ -22,7 +22,7 @@ void source_rate(const Context& c, const double* U, double* R) {
   double S[NC], V[NC];
   c.model.explicit_source(U, c.slope, S);
   for (int v = 0; v < NC; ++v) V[v] = U[v];
-  c.model.implicit_step(V, U[M::MU] / U[M::M], c.slope, tau);
+  c.model.implicit_step(V, U, c.slope, tau);
   for (int v = 0; v < NC; ++v) R[v] = S[v] + (V[v] - U[v]) / tau;
 }
 

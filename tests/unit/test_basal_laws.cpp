@@ -66,14 +66,15 @@ TEST(BasalLaws, NeverReverseNorStartMotion) {
       const double h = H(rng), dt = 0.01 * (1 + U(rng));
       double state[3] = {h, h * U(rng), h * U(rng)};
       const double q0x = state[1], q0y = state[2];
-      const double u = state[1] / h;
-      m.implicit_step(state, u, 0.9, 0.0, dt);
+      const double stage[3] = {state[0], state[1], state[2]};
+      m.implicit_step(state, stage, 0.9, 0.0, dt);
       const double q0 = std::hypot(q0x, q0y), q = std::hypot(state[1], state[2]);
       ASSERT_LE(q, q0 * (1 + 1e-15)) << "law " << p.basal_law;
       ASSERT_GE(state[1] * q0x + state[2] * q0y, 0.0);                               // never reverses
       ASSERT_NEAR(state[1] * q0y - state[2] * q0x, 0.0, 1e-14 * (q0 * q0 + 1e-300));  // keeps its direction
       double rest[3] = {h, 0.0, 0.0};
-      m.implicit_step(rest, 0.0, 0.9, 0.0, dt);
+      const double at_rest[3] = {h, 0.0, 0.0};
+      m.implicit_step(rest, at_rest, 0.9, 0.0, dt);
       ASSERT_EQ(rest[1], 0.0);  // never starts
       ASSERT_EQ(rest[2], 0.0);
     }

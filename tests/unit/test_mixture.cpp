@@ -92,7 +92,8 @@ TEST(MixtureModel, DilatancyRelaxesTowardsEquilibriumWithinBounds) {
     const double m = U[0];
     for (int k = 0; k < 2000; ++k) {
       U[2] = m * 4.0;  // keep shearing
-      model.implicit_step(U, 4.0, s, 1e-3);
+      const double stage[4] = {U[0], U[1], U[2], U[3]};
+      model.implicit_step(U, stage, s, 1e-3);
       const double phi = model.solid_fraction(U[0], U[1]);
       ASSERT_GT(phi, 0.0);
       ASSERT_LT(phi, 1.0);
@@ -136,27 +137,27 @@ TEST(MixtureModel, BatchedImplicitStepIsTheOneCellStepInEveryLane) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   constexpr int n = 4096;
-  std::vector<std::array<double, 4>> states(n);
-  std::vector<std::array<double, 3>> extra(n);  // u, cos zeta, kappa
+  std::vector<std::array<double, 4>> states(n);  // the stage's input of state i: state i + 1's
+  std::vector<std::array<double, 2>> extra(n);   // cos zeta, kappa
   for (int i = 0; i < n; ++i) {
     const double kind = unit(rng);
     double P[4] = {kind < 0.1 ? 0.0 : (kind < 0.2 ? 1e-5 * unit(rng) : 0.3 * unit(rng)), 6 * (unit(rng) - 0.5),
                    6 * (unit(rng) - 0.5), 0.35 + 0.4 * unit(rng)};
     if (kind > 0.9) P[1] = P[2] = 0.0;  // at rest
     model.conserved(P, states[i].data());
-    extra[i] = {P[1], 0.6 + 0.4 * unit(rng), 0.5 * (unit(rng) - 0.5)};
+    extra[i] = {0.6 + 0.4 * unit(rng), 0.5 * (unit(rng) - 0.5)};
   }
   const double tau = 2e-3;
   auto batched = [&](const std::vector<int>& order) {  // cells in this order, 8 to a batch
     std::vector<std::array<double, 4>> out(n);
     for (int first = 0; first < n; first += batch_width) {
-      Batch U[4], u, cos_zeta, kappa;
+      Batch U[4], Ustage[4], cos_zeta, kappa;
       for (int l = 0; l < batch_width; ++l) {
         const int i = order[first + l];
-        for (int v = 0; v < 4; ++v) U[v][l] = states[i][v];
-        u[l] = extra[i][0], cos_zeta[l] = extra[i][1], kappa[l] = extra[i][2];
+        for (int v = 0; v < 4; ++v) U[v][l] = states[i][v], Ustage[v][l] = states[(i + 1) % n][v];
+        cos_zeta[l] = extra[i][0], kappa[l] = extra[i][1];
       }
-      model.implicit_step(U, u, cos_zeta, kappa, tau);
+      model.implicit_step(U, Ustage, cos_zeta, kappa, tau);
       for (int l = 0; l < batch_width; ++l)
         for (int v = 0; v < 4; ++v) out[order[first + l]][v] = U[v][l];
     }
@@ -171,7 +172,7 @@ TEST(MixtureModel, BatchedImplicitStepIsTheOneCellStepInEveryLane) {
   for (int i = 0; i < n; ++i) {
     double U[4];
     std::copy(states[i].begin(), states[i].end(), U);
-    model.implicit_step(U, extra[i][0], SlopeGeometry{0.5, extra[i][1], extra[i][2]}, tau);
+    model.implicit_step(U, states[(i + 1) % n].data(), SlopeGeometry{0.5, extra[i][0], extra[i][1]}, tau);
     for (int v = 0; v < 4; ++v) {
       ASSERT_EQ(std::memcmp(&in_order[i][v], &shuffled[i][v], sizeof(double)), 0) << i << " " << v;
       ASSERT_NEAR(in_order[i][v], U[v], 1e-13 * (std::abs(U[v]) + std::abs(states[i][v]))) << i << " " << v;
@@ -212,8 +213,9 @@ TEST(MixtureClosure, GrainDiameterBoundsTheShearRateOfThinLayersOnly) {
   double P[4] = {h, u, 0.0, 0.62}, Ua[4], Ub[4];
   plain.conserved(P, Ua);
   grains.conserved(P, Ub);
-  plain.implicit_step(Ua, u, s, 1e-4);
-  grains.implicit_step(Ub, u, s, 1e-4);
+  const double stage_a[4] = {Ua[0], Ua[1], Ua[2], Ua[3]}, stage_b[4] = {Ub[0], Ub[1], Ub[2], Ub[3]};
+  plain.implicit_step(Ua, stage_a, s, 1e-4);
+  grains.implicit_step(Ub, stage_b, s, 1e-4);
   const double moved_plain = 0.62 - plain.solid_fraction(Ua[0], Ua[1]);
   const double moved_grains = 0.62 - grains.solid_fraction(Ub[0], Ub[1]);
   EXPECT_GT(moved_plain, 0.0);

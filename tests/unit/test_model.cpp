@@ -46,7 +46,8 @@ TEST(DryModel, CoulombProjectionNeverReversesOrStartsMotion) {
   for (int k = 0; k < 1000; ++k) {
     double U[3] = {0.1, q(rng), q(rng)};
     const double qx = U[1], qy = U[2], step = dt(rng);
-    model.implicit_step(U, qx / 0.1, flat, step);
+    const double stage[3] = {U[0], U[1], U[2]};
+    model.implicit_step(U, stage, flat, step);
     const double impulse = step * std::tan(p.basal_friction_angle) * 0.1 * 9.81;
     const double before = std::hypot(qx, qy), after = std::hypot(U[1], U[2]);
     if (before <= impulse) {
@@ -59,8 +60,27 @@ TEST(DryModel, CoulombProjectionNeverReversesOrStartsMotion) {
   }
   // lift-off: where g cos zeta + kappa u^2 < 0 there is no normal stress and no friction
   double U[3] = {0.1, 0.5, 0.0};
-  model.implicit_step(U, 5.0, SlopeGeometry{0.0, 1.0, -1.0}, 0.1);
+  const double stage[3] = {0.1, 0.5, 0.0};  // u = 5
+  model.implicit_step(U, stage, SlopeGeometry{0.0, 1.0, -1.0}, 0.1);
   EXPECT_EQ(U[1], 0.5);
+}
+
+TEST(DryModel, FrictionTakesItsNormalLoadFromTheStageInput) {
+  // the normal load is the stage's input state's, not the tentative state's: a cell that drained
+  // from 0.2 to 0.1 m in the stage loses the impulse of 0.2 m, one filled from empty none
+  DryModel::Parameters p;
+  p.basal_friction_angle = 30 * M_PI / 180;
+  const DryModel model(p);
+  const SlopeGeometry flat{0.0, 1.0, 0.0};
+  const double tan_delta = std::tan(p.basal_friction_angle);
+  double drained[3] = {0.1, 0.3, 0.0};
+  const double deeper[3] = {0.2, 0.2, 0.0};
+  model.implicit_step(drained, deeper, flat, 0.01);
+  EXPECT_NEAR(drained[1], 0.3 - 0.01 * tan_delta * 0.2 * 9.81, 1e-15);
+  double filled[3] = {0.1, 0.3, 0.0};
+  const double empty[3] = {0.0, 0.0, 0.0};
+  model.implicit_step(filled, empty, flat, 0.01);
+  EXPECT_EQ(filled[1], 0.3);
 }
 
 // The solver computes the fluxes of batches of edge points in vector lanes. Each lane must give

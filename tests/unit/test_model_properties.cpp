@@ -182,7 +182,9 @@ TYPED_TEST(ModelProperties, ImplicitStepNeverReversesSpeedsUpOrStartsMotion) {
     this->model.conserved(P, U);
     const double qx = U[mx], qy = U[my], z = zeta(this->rng);
     const SlopeGeometry slope{std::sin(z), std::cos(z), 0.0};
-    this->model.implicit_step(U, qx / Model::inertial_mass(U), slope, step(this->rng));
+    double Ustage[NC];
+    std::copy_n(U, NC, Ustage);
+    this->model.implicit_step(U, Ustage, slope, step(this->rng));
     EXPECT_GE(U[mx] * qx + U[my] * qy, 0.0) << "the motion reversed";
     EXPECT_LE(std::hypot(U[mx], U[my]), std::hypot(qx, qy) * (1 + 1e-14)) << "the friction sped the flow up";
     // at rest it stays at rest
@@ -190,7 +192,9 @@ TYPED_TEST(ModelProperties, ImplicitStepNeverReversesSpeedsUpOrStartsMotion) {
     for (int v = 0; v < NP; ++v) R[v] = P[v];
     R[1] = R[2] = 0.0;
     this->model.conserved(R, V);
-    this->model.implicit_step(V, 0.0, slope, step(this->rng));
+    double Vstage[NC];
+    std::copy_n(V, NC, Vstage);
+    this->model.implicit_step(V, Vstage, slope, step(this->rng));
     EXPECT_EQ(V[mx], 0.0);
     EXPECT_EQ(V[my], 0.0);
   }

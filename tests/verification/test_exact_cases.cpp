@@ -14,19 +14,20 @@ using namespace granfv::verification;
 
 namespace {
 
-CaseResult run(const std::string& name, double size) {
-  const CaseResult r = run_case(name, size, case_options(name, SchemeOptions{}));
+CaseResult run(const std::string& name, double size, const SchemeOptions& options = SchemeOptions{}) {
+  const CaseResult r = run_case(name, size, case_options(name, options));
   EXPECT_GE(r.min_depth, 0.0) << name << " at " << size;
   EXPECT_LT(std::abs(r.mass_change), 1e-12) << name << " at " << size;
   return r;
 }
 
 // Least-squares slope of log L1 against log size.
-double observed_order(const std::string& name, const std::vector<double>& sizes) {
+double observed_order(const std::string& name, const std::vector<double>& sizes,
+                      const SchemeOptions& options = SchemeOptions{}) {
   std::vector<double> x, y;
   for (double s : sizes) {
     x.push_back(std::log(s));
-    y.push_back(std::log(run(name, s).l1));
+    y.push_back(std::log(run(name, s, options).l1));
   }
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < x.size(); ++i) mx += x[i] / x.size(), my += y[i] / x.size();
@@ -61,14 +62,24 @@ TEST(ExactCases, RitterWithinBoundAndDryFrontInPlace) {
 
 TEST(ExactCases, GranularDamBreakWithinBoundAndFrontInPlace) {
   const CaseResult r = run("granular_dam_break", 0.1);
-  EXPECT_LT(r.l1, 0.002);         // measured 0.132 %
-  EXPECT_LE(r.front_cells, 2.0);  // measured 1.73
+  EXPECT_LT(r.l1, 0.0015);        // measured 0.097 % (0.132 % with the tentative state's normal load)
+  EXPECT_LE(r.front_cells, 2.0);  // measured 1.38
 }
 
 TEST(ExactCases, SlidingCapWithinBoundAndFrontInPlace) {
   const CaseResult r = run("sliding_cap", 0.1);
-  EXPECT_LT(r.l1, 0.021);         // measured 1.42 %
-  EXPECT_LE(r.front_cells, 2.0);  // h > 1 mm front; measured 1.48
+  EXPECT_LT(r.l1, 0.005);         // measured 0.322 % (1.42 % with the tentative state's normal load)
+  EXPECT_LE(r.front_cells, 2.0);  // h > 1 mm front; measured 0.43 (1.48)
+}
+
+TEST(ExactCases, SlidingCapErrorIsTheMeshsNotTheStepsInTime) {
+  // Friction's normal load from each stage's input (docs/scheme.md, "Time"): second order in
+  // time, so at the default CFL number the error is the mesh's. Measured at 0.1 m: 3.216e-3 at
+  // cfl 0.45, 3.295e-3 at 0.1125; with the tentative state's load (first order) 1.42e-2 and 4.85e-3.
+  SchemeOptions quarter;
+  quarter.cfl = SchemeOptions{}.cfl / 4;
+  const double at_default = run("sliding_cap", 0.1).l1, at_quarter = run("sliding_cap", 0.1, quarter).l1;
+  EXPECT_NEAR(at_default, at_quarter, 0.05 * at_quarter);
 }
 
 TEST(ExactCases, ThackerOnePeriodWithinBound) {
@@ -90,8 +101,17 @@ TEST(ExactCases, SmoothVortexIsSecondOrder) {
 TEST(ExactCases, FrontAndShockCasesConvergeAtLeastAtOrderPointEight) {
   EXPECT_GE(observed_order("ritter", {0.2, 0.1, 0.05}), 0.8);
   EXPECT_GE(observed_order("stoker", {0.2, 0.1, 0.05}), 0.8);
-  EXPECT_GE(observed_order("granular_dam_break", {0.4, 0.2, 0.1}), 0.8);
-  EXPECT_GE(observed_order("sliding_cap", {0.2, 0.1, 0.05}), 0.8);
+  EXPECT_GE(observed_order("granular_dam_break", {0.4, 0.2, 0.1}), 0.8);  // measured 1.03
+}
+
+TEST(ExactCases, SlidingCapConvergesAtOrderOnePointFourWithoutTheFilmSafeguards) {
+  // With the scheme's grain-scale film depths (1e-5 m) the cap's error stalls at 2.4e-3 from
+  // 0.05 m (6.8e-3, 3.2e-3, 2.39e-3, 2.41e-3 at 0.2 to 0.025 m): a cell at the advancing margin
+  // carries no momentum until it fills past them (docs/accuracy.md). With 1 nm films: 6.51e-3,
+  // 2.34e-3, 8.29e-4 (order 1.50), 2.56e-4 at 0.025 m.
+  SchemeOptions films;
+  films.dry_depth = films.desingularisation_depth = 1e-9;
+  EXPECT_GE(observed_order("sliding_cap", {0.2, 0.1, 0.05}, films), 1.4);
 }
 
 TEST(ExactCases, SteadySubcriticalAndTranscriticalFlowsOverTheBump) {
