@@ -361,7 +361,11 @@ int run_command(int argc, char** argv);
 int main(int argc, char** argv) {
   // `granfv run` under mpirun: one rank of a distributed run (docs/distributed.md); the root
   // alone prints. Every other command (and the mesh worker a run starts) stays one process.
-  if (argc > 1 && std::string(argv[1]) == "run") Ranks::start(argc, argv);
+  // The stop signals are blocked before MPI_Init starts Open MPI's threads (common/interrupt.hpp).
+  if (argc > 1 && std::string(argv[1]) == "run") {
+    install_stop_handlers();
+    Ranks::start(argc, argv);
+  }
   const int code = run_command(argc, argv);
   Ranks::stop();
   return code;
@@ -524,7 +528,7 @@ int run_command(int argc, char** argv) {
   set_geo_trusted(trust_geo);
   set_mesh_limits(limits);
   if (*run || *mesh || *info || *sweep || *partition) {
-    install_stop_handlers();  // a signal at any moment is seen
+    install_stop_handlers();  // a signal at any moment is seen (before any OpenMP region)
     use_mesh_worker(self_executable());
   }
   try {

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "common/error.hpp"
 #include "common/files.hpp"
@@ -51,6 +52,7 @@ pid_t spawn(std::vector<std::string> args, const std::string& log, int threads =
     if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
     if (input >= 0) dup2(input, 0);
     if (threads > 0) setenv("OMP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+    restore_signal_mask();
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -215,9 +217,12 @@ int run_sweep(const SweepOptions& opt) {
     }
     if (running.empty()) break;
     if (!interrupted && next == combos.size() && running.size() < static_cast<std::size_t>(opt.jobs)) chart.start();
+    // a stop signal is taken by its own thread (common/interrupt.hpp) and interrupts no call
+    // here: poll the children and the stop request
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid > 0 && running.count(pid)) finish(pid, status);
+    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   // the table: the parameters, the exit code and each run's summary row (app/simulation.cpp)
   std::string header, table;

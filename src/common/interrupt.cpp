@@ -1,27 +1,55 @@
 #include "common/interrupt.hpp"
 
+#include <pthread.h>
+
 #include <atomic>
 #include <csignal>
+#include <mutex>
+#include <thread>
 
 namespace granfv {
 namespace {
 
 std::atomic<int> stop_signal{0};
+sigset_t mask_before;
+
+// the stop signals; SIGUSR1 is what mpirun forwards to its ranks (it aborts the job on SIGTERM
+// and returns 1) and what batch systems send ahead of a job's time limit (Slurm:
+// --signal=USR1@SECONDS)
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR1);
+  return set;
+}
+
+// a thread that unblocks them anyway (none of granfv's libraries is known to) still only records
 extern "C" void on_stop_signal(int sig) { stop_signal.store(sig); }
 
 }  // namespace
 
 void install_stop_handlers() {
-  struct sigaction action {};
-  action.sa_handler = on_stop_signal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-  // what mpirun forwards to its ranks (it aborts the job on SIGTERM and returns 1) and what
-  // batch systems send ahead of a job's time limit (Slurm: --signal=USR1@SECONDS)
-  sigaction(SIGUSR1, &action, nullptr);
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const sigset_t set = stop_signals();
+    pthread_sigmask(SIG_BLOCK, &set, &mask_before);
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &action, nullptr);
+    std::thread([set] {
+      for (;;) {
+        int sig = 0;
+        if (sigwait(&set, &sig) == 0) stop_signal.store(sig);
+      }
+    }).detach();
+  });
 }
 
 int stop_requested() { return stop_signal.load(); }
+
+void restore_signal_mask() { sigprocmask(SIG_SETMASK, &mask_before, nullptr); }
 
 }  // namespace granfv

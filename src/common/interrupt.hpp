@@ -1,13 +1,20 @@
-// SIGINT, SIGTERM and SIGUSR1 as a request to stop: the handler only records the signal; the run
-// loop, the meshing child's supervisor and the start-up checks read it (docs/robustness.md).
+// SIGINT, SIGTERM and SIGUSR1 as a request to stop (docs/robustness.md). They are blocked in
+// every thread and taken by one thread of granfv's own (sigwait), which records them: a library
+// that installs its own handler for the length of a call (METIS traps SIGTERM and SIGABRT in
+// each of its calls, GKlib's gk_sigtrap) never sees them, and the run loop, the meshing child's
+// supervisor and the start-up checks read the record.
 #pragma once
 
 namespace granfv {
 
-// Installs the recording handler for SIGINT, SIGTERM and SIGUSR1 (granfv run, mesh and info do this
-// first thing, so a signal at any moment is seen).
+// Blocks the stop signals in the calling thread (the threads it starts later inherit the mask:
+// call it before MPI_Init and before any OpenMP region) and starts the thread that takes them.
+// Idempotent. granfv run, mesh, info, sweep and partition call it first thing.
 void install_stop_handlers();
 // The signal received since install_stop_handlers (0: none).
 int stop_requested();
+// In a forked child before exec: the signal mask the process had before install_stop_handlers
+// (async-signal-safe).
+void restore_signal_mask();
 
 }  // namespace granfv

@@ -150,6 +150,7 @@ RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameter
     ::setpgid(0, 0);  // its own group: a program it starts (--trust-geo) goes with it
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it dies with granfv, even a granfv killed with SIGKILL
     if (::getppid() != parent) ::_exit(127);
+    restore_signal_mask();
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     if (fd >= 0) ::dup2(fd, STDERR_FILENO), ::dup2(fd, STDOUT_FILENO);
 #if !defined(__SANITIZE_ADDRESS__)

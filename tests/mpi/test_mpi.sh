@@ -150,8 +150,8 @@ code=$?
   no "breakdown on 3 ranks: not the serial last good state"
 
 stepping_run() {  # DIR: a 2-rank run writing there, in the background (pid), once it has taken 20 steps
-  # (static: METIS traps SIGTERM while it repartitions, docs/distributed.md)
-  "${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --repartition 0 --out "$1" > "$1.log" 2>&1 &
+  # (repartitioning as it goes: a stop signal in a METIS call is test_partition.cpp's)
+  "${mpirun[@]}" -n 2 "$granfv" run "$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --out "$1" > "$1.log" 2>&1 &
   pid=$!
   for _ in $(seq 600); do
     [ "$(cat "$1/chute_dam_dry_diagnostics.csv" 2> /dev/null | wc -l)" -ge 20 ] && break
