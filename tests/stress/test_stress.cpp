@@ -27,12 +27,19 @@ constexpr double deg = M_PI / 180, g = 9.81;
 bool full_size() { return std::getenv("GRANFV_STRESS_FULL") != nullptr; }
 
 // A stress scene; the reduced run's mesh parameters replace the scene's unless full_size().
-// GRANFV_STRESS_TIME_LEVELS=N runs the dry scenes with N levels of local time steps
-// (docs/stability.md).
+// GRANFV_STRESS_TIME_LEVELS=N runs the dry scenes with N levels of local time steps,
+// GRANFV_STRESS_TIME_INTEGRATOR=NAME every scene with that integrator (docs/stability.md).
 Scene stress_scene(const std::string& name, const GeoParameters& reduced = {}) {
   Scene sc = read_scene(test::source_path("scenes/stress/" + name + ".toml"));
   if (const char* levels = std::getenv("GRANFV_STRESS_TIME_LEVELS"); levels && sc.model == "dry")
     sc.numerics.time_levels = std::atoi(levels);
+  if (const char* integrator = std::getenv("GRANFV_STRESS_TIME_INTEGRATOR")) {
+    bool found = false;
+    for (TimeIntegrator t : {TimeIntegrator::euler, TimeIntegrator::ssp_rk2, TimeIntegrator::ssp_rk3,
+                             TimeIntegrator::ssp_rk32, TimeIntegrator::ssp_rk42})
+      if (std::string(integrator) == to_string(t)) sc.numerics.time_integrator = t, found = true;
+    if (!found) throw std::invalid_argument(std::string("GRANFV_STRESS_TIME_INTEGRATOR: no integrator ") + integrator);
+  }
   if (!full_size())
     for (const auto& [key, value] : reduced) {
       bool found = false;
