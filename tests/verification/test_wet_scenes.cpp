@@ -73,6 +73,23 @@ TEST(WetScenes, FlumeMeetsThePublishedFactsAndDilatancyMakesItMoreMobile) {
   EXPECT_GT(g.at("x66").arrival, h.at("x66").arrival + 0.5);
 }
 
+TEST(WetScenes, FlumeWithTheGateAndTheExperimentsPermeabilityMeetsThePublishedFacts) {
+  // issue 19's bar for the 0.85 s gate: arrival at 32 m within 3.0 +- 0.3 s, peak 15 to 22 cm,
+  // the twin without dilatancy less mobile at both gauges (measured to 20 s: 3.21 s, 17.8 cm;
+  // the twin 4.60 s at 32 m, 7.73 s at 66 m against 4.86 s)
+  const auto dir = (std::filesystem::temp_directory_path() / "granfv_flume_gate").string();
+  std::filesystem::remove_all(dir);
+  const Gauge with = run_flume("scenes/usgs_flume_gate.toml", dir);
+  const Gauge without = run_flume("scenes/usgs_flume_gate_no_dilatancy.toml", dir);
+  EXPECT_NEAR(with.arrival, 3.0, 0.3);
+  EXPECT_GE(with.peak, 0.15);
+  EXPECT_LE(with.peak, 0.22);
+  EXPECT_GT(without.arrival, with.arrival + 0.5);
+  const auto g = gauges(dir + "/usgs_flume_gate_no_dilatancy_probes.csv");
+  const auto h = gauges(dir + "/usgs_flume_gate_probes.csv");
+  EXPECT_GT(g.at("x66").arrival, h.at("x66").arrival + 0.5);
+}
+
 TEST(WetScenes, SolidFractionStaysInsideZeroOneInEveryCell) {
   for (const char* name : {"scenes/chute_dam_wet.toml", "scenes/chute_wedge_wet.toml", "scenes/usgs_flume.toml"}) {
     Scene sc = read_scene(test::source_path(name));
