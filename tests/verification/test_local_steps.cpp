@@ -1,6 +1,7 @@
 // Local time steps (numerics.time_levels, solver/local_steps.cpp): the exact-rest properties,
 // conservation and positivity, the same bits for any thread count and with the active set on or
-// off, an undone macro step taken again identically, and the budget closing.
+// off, an undone macro step taken again identically, the budget closing, and the dam chute's
+// front within 2 mm of the global steps'.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -171,4 +172,35 @@ TEST(LocalSteps, RefusedWhereNotBuilt) {
   EXPECT_THROW(Solver<DryModel>(mesh, ChuteProfile(), DryModel(), rk3, test::walls(mesh)), std::invalid_argument);
   SchemeOptions too_many = local(SchemeOptions::max_time_levels + 1);
   EXPECT_THROW(Solver<DryModel>(mesh, ChuteProfile(), DryModel(), too_many, test::walls(mesh)), std::invalid_argument);
+}
+
+namespace {
+// The front: the largest x where the depth crosses 1 mm between two neighbouring cells, by linear
+// interpolation between their centroids (a fraction of a cell).
+double front_x(const Mesh& mesh, const Solver<DryModel>& s) {
+  const double* h = s.cons(0);
+  double front = -INFINITY;
+  for (int e = 0; e < mesh.n_edges; ++e) {
+    const int a = mesh.edge_cells[e][0], b = mesh.edge_cells[e][1];
+    if (b < 0 || (h[a] > 1e-3) == (h[b] > 1e-3)) continue;
+    const double w = (1e-3 - h[a]) / (h[b] - h[a]);
+    front = std::max(front, mesh.centroid_x[a] + w * (mesh.centroid_x[b] - mesh.centroid_x[a]));
+  }
+  return front;
+}
+}  // namespace
+
+TEST(LocalSteps, DamChuteFrontWithinTwoMillimetresOfTheGlobalSteps) {
+  // issue 16's bar on a coarser dam chute (3 cm cells, 8 mm at the dam): three levels' front
+  // within 2 mm of the global steps' at the paper's times. Measured: at most 0.30 mm; with
+  // friction's load from the tentative state (first order in time) 9.3 mm.
+  const Mesh mesh = dam_mesh();
+  Solver<DryModel> global = cap_on_dam_chute(mesh, local(1)), three = cap_on_dam_chute(mesh, local(3));
+  double largest = 0.0;
+  for (const double t : {0.397, 0.663, 0.93, 1.197}) {
+    for (Solver<DryModel>* s : {&global, &three})
+      while (s->time < t) s->step(t - s->time);
+    largest = std::max(largest, std::abs(front_x(mesh, global) - front_x(mesh, three)));
+  }
+  EXPECT_LT(largest, 2e-3);
 }
