@@ -43,7 +43,8 @@ std::map<std::string, Gauge> gauges(const std::string& csv) {
   }
   return g;
 }
-Gauge run_flume(const std::string& scene, const std::string& dir) {
+// the gauges of a flume scene run to 9 s into dir
+std::map<std::string, Gauge> run_flume(const std::string& scene, const std::string& dir) {
   Scene sc = read_scene(test::source_path(scene));
   sc.end_time = 9.0;
   sc.output_interval = 9.0;
@@ -51,43 +52,39 @@ Gauge run_flume(const std::string& scene, const std::string& dir) {
   opt.output_directory = dir;
   opt.quiet = true;
   run_scene(sc, opt);
-  auto g = gauges(dir + "/" + sc.name + "_probes.csv");
-  return g["x32"];
+  return gauges(dir + "/" + sc.name + "_probes.csv");
+}
+// a flume scene and its twin without dilatancy: the twin's front is later (by more than 0.5 s)
+// at both gauges, as the paper's Fig. 3 shows (the pore pressure stays hydrostatic); returns
+// the scene's gauge at 32 m
+Gauge flume_and_its_twin(const std::string& scene, const std::string& twin, const std::string& dir_name) {
+  const auto dir = (std::filesystem::temp_directory_path() / dir_name).string();
+  std::filesystem::remove_all(dir);
+  const auto with = run_flume(scene, dir), without = run_flume(twin, dir);
+  for (const char* gauge : {"x32", "x66"})
+    EXPECT_GT(without.at(gauge).arrival, with.at(gauge).arrival + 0.5) << scene << " at " << gauge;
+  return with.at("x32");
 }
 }  // namespace
 
 TEST(WetScenes, FlumeMeetsThePublishedFactsAndDilatancyMakesItMoreMobile) {
-  const auto dir = (std::filesystem::temp_directory_path() / "granfv_flume").string();
-  std::filesystem::remove_all(dir);
-  const Gauge with = run_flume("scenes/usgs_flume.toml", dir);
-  const Gauge without = run_flume("scenes/usgs_flume_no_dilatancy.toml", dir);
+  const Gauge g = flume_and_its_twin("scenes/usgs_flume.toml", "scenes/usgs_flume_no_dilatancy.toml", "granfv_flume");
   // George & Iverson 2014: the front reaches x = 32 m near 3.0 s; the peak depth of 8 runs
   // spreads over 13 to 24 cm
-  EXPECT_NEAR(with.arrival, 3.0, 0.5);
-  EXPECT_GT(with.peak, 0.13);
-  EXPECT_LT(with.peak, 0.24);
-  // without dilatancy the pore pressure stays hydrostatic: less mobile, a later front
-  EXPECT_GT(without.arrival, with.arrival + 0.5);
-  const auto g = gauges(dir + "/usgs_flume_no_dilatancy_probes.csv");
-  const auto h = gauges(dir + "/usgs_flume_probes.csv");
-  EXPECT_GT(g.at("x66").arrival, h.at("x66").arrival + 0.5);
+  EXPECT_NEAR(g.arrival, 3.0, 0.5);
+  EXPECT_GT(g.peak, 0.13);
+  EXPECT_LT(g.peak, 0.24);
 }
 
 TEST(WetScenes, FlumeWithTheGateAndTheExperimentsPermeabilityMeetsThePublishedFacts) {
   // issue 19's bar for the 0.85 s gate: arrival at 32 m within 3.0 +- 0.3 s, peak 15 to 22 cm,
   // the twin without dilatancy less mobile at both gauges (measured to 20 s: 3.21 s, 17.8 cm;
   // the twin 4.60 s at 32 m, 7.73 s at 66 m against 4.86 s)
-  const auto dir = (std::filesystem::temp_directory_path() / "granfv_flume_gate").string();
-  std::filesystem::remove_all(dir);
-  const Gauge with = run_flume("scenes/usgs_flume_gate.toml", dir);
-  const Gauge without = run_flume("scenes/usgs_flume_gate_no_dilatancy.toml", dir);
-  EXPECT_NEAR(with.arrival, 3.0, 0.3);
-  EXPECT_GE(with.peak, 0.15);
-  EXPECT_LE(with.peak, 0.22);
-  EXPECT_GT(without.arrival, with.arrival + 0.5);
-  const auto g = gauges(dir + "/usgs_flume_gate_no_dilatancy_probes.csv");
-  const auto h = gauges(dir + "/usgs_flume_gate_probes.csv");
-  EXPECT_GT(g.at("x66").arrival, h.at("x66").arrival + 0.5);
+  const Gauge g = flume_and_its_twin("scenes/usgs_flume_gate.toml", "scenes/usgs_flume_gate_no_dilatancy.toml",
+                                     "granfv_flume_gate");
+  EXPECT_NEAR(g.arrival, 3.0, 0.3);
+  EXPECT_GE(g.peak, 0.15);
+  EXPECT_LE(g.peak, 0.22);
 }
 
 TEST(WetScenes, SolidFractionStaysInsideZeroOneInEveryCell) {
