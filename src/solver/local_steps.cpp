@@ -212,7 +212,6 @@ void Solver<Model>::update_local(int stage, const int* cells, int count, int due
   // the update (update.cpp) of a due cell with its own step: every edge's applied flux of the
   // stage (computed now or earlier in the macro step), its sources, friction, bed source
   if constexpr (Model::implicit_step_lanes == 1 && !has_fraction) {
-    const int n = mesh_.n_cells;
     const double a0 = stage == 0 ? 0.0 : 0.5;  // SSP-RK2 (solver/ssp.hpp)
     bool bad = false;
 #pragma omp parallel for schedule(static) reduction(|| : bad)
@@ -228,17 +227,8 @@ void Solver<Model>::update_local(int stage, const int* cells, int count, int due
         const double length = applied_share(c, i, stage, due_level) * faces.signed_len[i];
         for (int v = 0; v < NC; ++v) acc[v] += length * F[v];
       }
-      double Ue[NC], Us[NC], S[NC];
-      load<NC>(U_.data(), c, n, Us);
-      for (int v = 0; v < NC; ++v) Ue[v] = Us[v];
-      model_.explicit_source(Ue, slope_[c], S);
-      for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
-      Ue[Model::momentum_x] += dt * bed_source_[2 * c];
-      Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
-      if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;  // round-off (explicit_stage)
-      double Uc[NC];
-      for (int v = 0; v < NC; ++v) Uc[v] = stage == 0 ? Ue[v] : a0 * Usub_[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
-      const double h = settle_thin(Uc);
+      double Uc[NC], Us[NC];
+      const double h = stage_output(c, acc, U_.data(), Usub_.data(), a0, dt, Uc, Us);
       model_.implicit_step(Uc, Us, slope_[c].cos_zeta, slope_[c].kappa, (1.0 - a0) * dt);
       if (speed_limited(h)) limit_thin_speed(c, Uc);
       if (!store_state(c, Uc, U_.data())) bad = true;

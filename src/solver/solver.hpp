@@ -182,8 +182,11 @@ class Solver {
   // outgoing edges' fraction fluxes toward its cell fraction (in flux_): for every active cell
   // without draining (with it, compute_drain_factors does it; limit_fraction, below)
   void compute_fraction_limits(const double* U, double dt);
-  // A stage's update of active cell k before its implicit part: Uc, and its input state Us;
-  // returns Uc's depth.
+  // A stage's update of cell c before its implicit part, from the applied fluxes' sum acc:
+  // Uc, and its input state Us (from Ustage); returns Uc's depth. The global and the local steps'.
+  double stage_output(int c, const double* acc, const double* Ustage, const double* U0, double a0, double dt, double* Uc,
+                      double* Us) const;
+  // explicit_stage: stage_output of active cell k with the stage's fluxes.
   double explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt, double* Uc,
                         double* Us) const;
   // A stage's output of cell c into Uout; false where it is not finite or negative in depth.

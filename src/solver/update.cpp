@@ -57,7 +57,6 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
 template <FlowModel Model>
 inline double Solver<Model>::explicit_stage(int k, const double* Ustage, const double* U0, double a0, double dt,
                                             double* Uc, double* Us) const {
-  const int n = mesh_.n_cells;
   const int c = active_.cells()[k];
   const int na = static_cast<int>(active_.cells().size());
   const bool draining = options_.draining;
@@ -73,22 +72,7 @@ inline double Solver<Model>::explicit_stage(int k, const double* Ustage, const d
     const double f = applied_length(c, faces, i, H[0]);
     for (int v = 0; v < NC; ++v) acc[v] += f * H[v];
   }
-  double Ue[NC], S[NC];
-  load<NC>(Ustage, c, n, Us);
-  for (int v = 0; v < NC; ++v) Ue[v] = Us[v];
-  model_.explicit_source(Ue, slope_[c], S);
-  for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
-  Ue[Model::momentum_x] += dt * bed_source_[2 * c];
-  Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
-  // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
-  if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
-  // the stage's output, a convex combination with the step's start (SSP)
-  if (a0 == 0.0) {  // the first stage: the state is the Euler step's (= 0 U0 + 1 Ue, but for the sign of a zero)
-    for (int v = 0; v < NC; ++v) Uc[v] = Ue[v];
-  } else {
-    for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
-  }
-  return settle_thin(Uc);
+  return stage_output(c, acc, Ustage, U0, a0, dt, Uc, Us);
 }
 
 template <FlowModel Model>
