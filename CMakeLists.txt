@@ -58,6 +58,7 @@ add_library(granfv_core
   src/solver/budget.cpp
   src/solver/local_steps.cpp
   src/solver/decomposition.cpp
+  src/solver/halo.cpp
   src/parallel/ranks.cpp
   src/io/scene.cpp
   src/io/scene_overrides.cpp

@@ -102,8 +102,12 @@ class Run {
     std::string failure;
     try {
       while (next < schedule_.size()) {
-        // a stop on any rank stops every rank at the same step
-        if (Ranks::max(stop_requested()) != 0 ||
+        // a stop on any rank stops every rank at the same step (distributed: as the last step's
+        // checks agreed, or agreed now)
+        bool stop = stop_requested();
+        if (dist_) stop = step_stop_ >= 0 ? step_stop_ > 0 : Ranks::max(static_cast<int>(stop)) != 0;
+        step_stop_ = -1;
+        if (stop ||
             (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
           sum_.interrupted = true;
           gather();
@@ -128,7 +132,6 @@ class Run {
         }
         auto t2 = std::chrono::steady_clock::now();
         if (!loads_.empty()) record_loads(dt);
-        gather_probes();
         on_root([&] { write_diagnostics(dt); });
         auto t3 = std::chrono::steady_clock::now();
         sum_.check_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
@@ -246,8 +249,9 @@ class Run {
     if (!dist_) return f();
     std::string what;
     const int kind = root_ ? run_caught(f, what) : 0;
-    const std::string sent = Ranks::broadcast(std::to_string(kind) + what, 0);
-    if (sent[0] != '0') rethrow(sent);
+    // nothing thrown: an empty text, one message
+    const std::string sent = Ranks::broadcast(kind != 0 ? std::to_string(kind) + what : std::string(), 0);
+    if (!sent.empty()) rethrow(sent);
   }
   // f on every rank; what one throws (the lowest such rank's), every rank throws. Serial: f.
   template <class F>
@@ -440,7 +444,7 @@ class Run {
       }
       block_stats_[k] = st;
     }
-    if (dist_) first_too_fast = static_cast<int>(Ranks::min(static_cast<long>(first_too_fast)));
+    if (dist_) first_too_fast = agree_on_step(dt, first_too_fast);
     if (first_too_fast < n) {
       const int c = first_too_fast;
       double P[Model::n_prim];
@@ -452,7 +456,7 @@ class Run {
         << " m) above numerics.max_speed = " << sc_.numerics.max_speed << " m/s; state restored to the last good step";
       throw RunFailure(dist_ ? Ranks::broadcast(s.str(), decomposition_.owner_of_cell(c)) : s.str());
     }
-    if (dist_) gather_block_stats();
+    if (dist_) gather_step_records();
     step_stats_ = Stats{};
     for (const Stats& st : block_stats_) {
       step_stats_.mass += st.mass;
@@ -465,32 +469,96 @@ class Run {
     const std::vector<int>& cells = solver_.active_cell_list();
     const int na = static_cast<int>(cells.size());
     const unsigned char* owned = dist_ ? decomposition_.owned.data() : nullptr;  // distributed: the owner tracks
-    long owned_active = 0;
-#pragma omp parallel for schedule(static) reduction(+ : owned_active)
+#pragma omp parallel for schedule(static)
     for (int k = 0; k < na; ++k) {
       if (owned && !owned[cells[k]]) continue;
-      ++owned_active;
       double P[Model::n_prim];
       solver_.primitive(cells[k], P);
       recorder_.track(cells[k], P, solver_.time);
     }
-    if (dist_) {
-      active_total_ = Ranks::sum(owned_active);
-      const double busiest = Ranks::max(static_cast<double>(owned_active));
-      imbalance_ = busiest * Ranks::size() / std::max(1.0, static_cast<double>(active_total_));
-      busiest_active_steps_ += busiest;
-      owned_active_steps_ += static_cast<double>(active_total_);
+  }
+
+  // Distributed: what a step's checks agree on, in one reduction over the ranks (a minimum of
+  // one entry per question, and of one slot per rank where each rank's own number is needed):
+  // a stop requested on any rank (for the next step), the lowest cell too fast (returned), each
+  // rank's owned active cells (the load balance) and the size of its step records
+  // (pack_step_records), which the root then gathers without asking for it.
+  int agree_on_step(double dt, int first_too_fast) {
+    const int ranks = Ranks::size(), me = Ranks::rank();
+    long owned_active = 0;
+    for (const int c : solver_.active_cell_list()) owned_active += decomposition_.owned[c];
+    pack_step_records(dt);
+    agreed_.assign(2 + 2 * static_cast<std::size_t>(ranks), INFINITY);
+    agreed_[0] = stop_requested() ? -1.0 : 0.0;
+    agreed_[1] = first_too_fast;
+    agreed_[2 + me] = static_cast<double>(owned_active);
+    agreed_[2 + ranks + me] = static_cast<double>(gather_send_.size());
+    Ranks::min(agreed_);
+    step_stop_ = agreed_[0] < 0.0;
+    record_counts_.resize(ranks);
+    double busiest = 0.0, total = 0.0;  // counts: exact in doubles, summed in rank order
+    for (int r = 0; r < ranks; ++r) {
+      busiest = std::max(busiest, agreed_[2 + r]);
+      total += agreed_[2 + r];
+      record_counts_[r] = static_cast<int>(agreed_[2 + ranks + r]);
     }
+    active_total_ = static_cast<long>(total);
+    imbalance_ = busiest * ranks / std::max(1.0, total);
+    busiest_active_steps_ += busiest;
+    owned_active_steps_ += total;
+    return static_cast<int>(agreed_[1]);
+  }
+
+  // Distributed: this rank's records of a step for the root, in gather_send_: the counts of its
+  // three parts, then its owned blocks' sums (the diagnostics), its owned probes' values and its
+  // owned budgeted cells' load terms and crest exits (record_loads).
+  void pack_step_records(double dt) {
+    std::vector<double>& mine = gather_send_;
+    mine.assign(3, 0.0);
+    for (std::size_t k = 0; k < owned_blocks_.size(); ++k) {
+      const Stats& st = block_stats_[k];
+      mine.insert(mine.end(), {static_cast<double>(owned_blocks_[k]), st.mass, st.solid, st.ke, st.vmax, st.front});
+    }
+    mine[0] = static_cast<double>(owned_blocks_.size());
+    pack_probes(mine);
+    mine[1] = static_cast<double>(mine.size());
+    if (!loads_.empty()) pack_load_terms(dt, mine);
+    mine[2] = static_cast<double>(mine.size());
+  }
+
+  // The root's: every rank's step records (agree_on_step's counts), into the blocks' sums in
+  // block order (the serial run's order: blocks that another rank's serial list has and this
+  // one's lacks add zeros), the probes and the loads' terms.
+  void gather_step_records() {
+    Ranks::gather(gather_send_, gathered_small_, record_counts_);
+    block_stats_.clear();
+    if (!root_) return;
+    std::vector<std::pair<int, Stats>> merged;
+    probe_gathered_.assign(probe_cells_.size() * probe_width, 0.0);
+    start_load_terms();
+    for (int r = 0; r < Ranks::size(); ++r) {
+      const double* part = gathered_small_.begin(r);
+      const double* blocks_end = part + 3 + 6 * static_cast<std::size_t>(part[0]);
+      for (const double* in = part + 3; in < blocks_end; in += 6)
+        merged.push_back({static_cast<int>(in[0]), Stats{in[1], in[2], in[3], in[4], in[5]}});
+      unpack_probes(blocks_end, part + static_cast<std::size_t>(part[1]));
+      if (!loads_.empty()) unpack_load_terms(part + static_cast<std::size_t>(part[1]), part + static_cast<std::size_t>(part[2]));
+    }
+    std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [block, st] : merged) block_stats_.push_back(st);
   }
 
   // The obstacles' loads after a step. Distributed: each rank's owned budgeted cells' terms and
-  // crest exits, summed on the root in the serial order (ObstacleLoads::sum_terms).
+  // crest exits (pack_load_terms, gathered with the step's records), summed on the root in the
+  // serial order (ObstacleLoads::sum_terms).
   void record_loads(double dt) {
     if (!dist_) return loads_.record(dt, solver_.time);
+    if (root_) loads_.sum_terms(solver_.time);
+  }
+  // records of 1 + W: the cell's position, its terms; -1 - exit, its depth
+  void pack_load_terms(double dt, std::vector<double>& mine) const {
     const std::vector<int>& cells = solver_.budget_cells();
     constexpr int W = ObstacleLoads<Model>::term_width;
-    std::vector<double>& mine = gather_send_;  // records of 1 + W: the cell's position, its terms; -1 - exit, its depth
-    mine.clear();
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (!decomposition_.owned[cells[k]]) continue;
       mine.push_back(static_cast<double>(k));
@@ -507,19 +575,22 @@ class Run {
         }
         ++n_exits;
       }
-    Ranks::gather(mine, gathered_small_);
-    if (!root_) return;
+  }
+  void start_load_terms() {
+    std::size_t n_exits = 0;
+    for (const auto& ob : loads_.obstacles()) n_exits += ob.crest_exits.size();
+    loads_.terms().assign(ObstacleLoads<Model>::term_width * solver_.budget_cells().size(), 0.0);
+    loads_.exit_terms().assign(n_exits, 0.0);
+  }
+  void unpack_load_terms(const double* in, const double* end) {
+    constexpr int W = ObstacleLoads<Model>::term_width;
     std::vector<double>& terms = loads_.terms();
     std::vector<double>& exits = loads_.exit_terms();
-    terms.assign(W * cells.size(), 0.0);
-    exits.assign(n_exits, 0.0);
-    const std::vector<double>& in = gathered_small_.values;
-    for (std::size_t r = 0; r < in.size(); r += 1 + W) {
-      const long at = static_cast<long>(in[r]);
-      if (at >= 0) std::copy_n(&in[r + 1], W, &terms[W * at]);
-      else exits[-1 - at] = in[r + 1];
+    for (; in < end; in += 1 + W) {
+      const long at = static_cast<long>(in[0]);
+      if (at >= 0) std::copy_n(in + 1, W, &terms[W * at]);
+      else exits[-1 - at] = in[1];
     }
-    loads_.sum_terms(solver_.time);
   }
 
   // Distributed: this rank's part of the mesh, the blocks weighted (empty: by their cells).
@@ -562,25 +633,6 @@ class Run {
     gathered_ = untrimmed_ = true;
     last_repartition_ = solver_.steps;
     ++sum_.repartitions;
-  }
-
-  // Distributed: every rank's block sums on the root, in block order (the serial run's order:
-  // blocks that another rank's serial list has and this one's lacks add zeros).
-  void gather_block_stats() {
-    std::vector<double> mine;
-    for (std::size_t k = 0; k < owned_blocks_.size(); ++k) {
-      const Stats& st = block_stats_[k];
-      mine.insert(mine.end(), {static_cast<double>(owned_blocks_[k]), st.mass, st.solid, st.ke, st.vmax, st.front});
-    }
-    Ranks::gather(mine, gathered_small_);
-    block_stats_.clear();
-    if (!root_) return;
-    std::vector<std::pair<int, Stats>> merged;
-    const std::vector<double>& from = gathered_small_.values;
-    for (std::size_t i = 0; i < from.size(); i += 6)
-      merged.push_back({static_cast<int>(from[i]), Stats{from[i + 1], from[i + 2], from[i + 3], from[i + 4], from[i + 5]}});
-    std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [block, st] : merged) block_stats_.push_back(st);
   }
 
   struct Stats {
@@ -737,9 +789,19 @@ class Run {
     out[0] = P[0], out[1] = P[1], out[2] = P[2];
     if constexpr (Model::n_outputs > 0) solver_.model().outputs(P, solver_.slope(c), out + 3);
   }
+  // Distributed: the probes' values from their cells' owners on the root (at the start; after
+  // a step, they come with the step's records)
   void gather_probes() {
     if (!dist_ || probe_cells_.empty()) return;
     std::vector<double> mine;
+    pack_probes(mine);
+    Ranks::gather(mine, gathered_small_);
+    if (!root_) return;
+    probe_gathered_.assign(probe_cells_.size() * probe_width, 0.0);
+    unpack_probes(gathered_small_.values.data(), gathered_small_.values.data() + gathered_small_.values.size());
+  }
+  // records of 1 + probe_width: the probe's position, its values
+  void pack_probes(std::vector<double>& mine) const {
     for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
       const int c = probe_cells_[k];
       if (!decomposition_.owned[c]) continue;
@@ -753,11 +815,9 @@ class Run {
         mine.insert(mine.end(), o, o + Model::n_outputs);
       }
     }
-    Ranks::gather(mine, gathered_small_);
-    if (!root_) return;
-    probe_gathered_.assign(probe_cells_.size() * probe_width, 0.0);
-    for (const double* in = gathered_small_.values.data(); in < gathered_small_.values.data() + gathered_small_.values.size();
-         in += 1 + probe_width)
+  }
+  void unpack_probes(const double* in, const double* end) {
+    for (; in < end; in += 1 + probe_width)
       std::copy_n(in + 1, probe_width, &probe_gathered_[static_cast<std::size_t>(in[0]) * probe_width]);
   }
 
@@ -822,6 +882,9 @@ class Run {
   double busiest_active_steps_ = 0, owned_active_steps_ = 0;  // summed over the steps: the busiest rank's, all
   std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
   std::vector<int> owned_blocks_;
+  std::vector<double> agreed_;              // agree_on_step's reduction
+  std::vector<int> record_counts_;          // each rank's step records' size (agree_on_step)
+  int step_stop_ = -1;                      // the last step's checks agreed to stop (1) or not (0); -1: ask
   std::vector<double> gather_send_;                      // kept: no fresh memory per gather
   Ranks::Gathered gathered_cells_, gathered_small_;
 };

@@ -1,7 +1,8 @@
 #include "parallel/ranks.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <stdexcept>
 
 #ifdef GRANFV_MPI
@@ -30,17 +31,17 @@ class MpiExchange final : public RankExchange {
  public:
   explicit MpiExchange(const Decomposition& d) : d_(d), send_(d.peers.size()) {}
 
-  void exchange(const double* U, int components, int n, std::vector<double>& received) override {
+  void start(const double* U, int components, int n) override {
     const std::size_t np = d_.peers.size();
-    std::vector<MPI_Request> requests(2 * np);
+    requests_.resize(2 * np);
     std::size_t total = 0;
     for (const auto& peer : d_.peers) total += peer.recv.size();
-    received.resize(total * components);
+    in_.resize(total * components);
     std::size_t at = 0;
     for (std::size_t p = 0; p < np; ++p) {
       const auto& peer = d_.peers[p];
       const int count = static_cast<int>(peer.recv.size()) * components;
-      MPI_Irecv(received.data() + at, count, MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests[p]);
+      MPI_Irecv(in_.data() + at, count, MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests_[p]);
       at += count;
     }
     for (std::size_t p = 0; p < np; ++p) {
@@ -50,26 +51,32 @@ class MpiExchange final : public RankExchange {
       std::size_t k = 0;
       for (int c : peer.send)
         for (int v = 0; v < components; ++v) out[k++] = U[static_cast<std::size_t>(v) * n + c];
-      MPI_Isend(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests[np + p]);
+      MPI_Isend(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, peer.rank, 17, MPI_COMM_WORLD, &requests_[np + p]);
     }
-    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  }
+  const std::vector<double>& finish() override {
+    MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+    return in_;
   }
   void min(double* values, int count) override {
     MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
   }
-  void combine_disjoint(double* values, int count) override {
-    MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-  }
-  std::string first_failure(long cell, const std::string& message) override {
-    long mine = cell >= 0 ? cell : std::numeric_limits<long>::max(), lowest = mine;
-    MPI_Allreduce(&mine, &lowest, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
-    if (lowest == std::numeric_limits<long>::max()) return {};
+  std::string finish_stage(double* values, int count, long cell, const std::string& message) override {
+    // the failing cell as a double (exact below 2^53), last
+    reduced_.assign(values, values + count);
+    reduced_.push_back(cell >= 0 ? static_cast<double>(cell) : INFINITY);
+    MPI_Allreduce(MPI_IN_PLACE, reduced_.data(), count + 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    std::copy_n(reduced_.data(), count, values);
+    const double lowest = reduced_[count];
+    if (!std::isfinite(lowest)) return {};
     return Ranks::broadcast(message, d_.owner_of_cell(static_cast<int>(lowest)));  // a failing cell is an owned one
   }
 
  private:
   const Decomposition& d_;
   std::vector<std::vector<double>> send_;
+  std::vector<double> in_, reduced_;
+  std::vector<MPI_Request> requests_;
 };
 
 }  // namespace
@@ -97,6 +104,7 @@ std::string Ranks::broadcast(const std::string& text, int from) {
   if (!started) return text;
   long length = static_cast<long>(text.size());
   MPI_Bcast(&length, 1, MPI_LONG, from, MPI_COMM_WORLD);
+  if (length == 0) return {};
   std::string out = world_rank == from ? text : std::string(static_cast<std::size_t>(length), '\0');
   MPI_Bcast(out.data(), static_cast<int>(length), MPI_CHAR, from, MPI_COMM_WORLD);
   return out;
@@ -109,14 +117,25 @@ void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
   }
   int count = static_cast<int>(mine.size());
   std::vector<int> counts(world_size);
-  all.offsets.assign(world_size + 1, 0);
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  gather(mine, all, counts);  // the counts are the root's only: the others' are not read
+}
+void Ranks::gather(const std::vector<double>& mine, Gathered& all, const std::vector<int>& counts) {
+  if (!started) {
+    all.values = mine;
+    all.offsets = {0, static_cast<int>(mine.size())};
+    return;
+  }
+  all.offsets.assign(world_size + 1, 0);
   if (world_rank == 0) {
     for (int r = 0; r < world_size; ++r) all.offsets[r + 1] = all.offsets[r] + counts[r];
     all.values.resize(all.offsets[world_size]);
   }
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.values.data(), counts.data(), all.offsets.data(), MPI_DOUBLE, 0,
-              MPI_COMM_WORLD);
+  MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.values.data(), counts.data(),
+              all.offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+}
+void Ranks::min(std::vector<double>& values) {
+  if (started) MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
 }
 void Ranks::allgather(const std::vector<double>& mine, Gathered& all) {
   if (!started) return gather(mine, all);
@@ -151,6 +170,8 @@ void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
   all.values = mine;
   all.offsets = {0, static_cast<int>(mine.size())};
 }
+void Ranks::gather(const std::vector<double>& mine, Gathered& all, const std::vector<int>&) { gather(mine, all); }
+void Ranks::min(std::vector<double>&) {}
 void Ranks::allgather(const std::vector<double>& mine, Gathered& all) { gather(mine, all); }
 void Ranks::sum(std::vector<int>&) {}
 std::unique_ptr<RankExchange> Ranks::exchange(const Decomposition&) {

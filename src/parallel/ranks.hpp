@@ -25,7 +25,9 @@ class Ranks {
   static long min(long x);
   static int max(int x);
   static long sum(long x);
-  // from's text, on every rank
+  // Each entry becomes its minimum over the ranks (one reduction).
+  static void min(std::vector<double>& values);
+  // from's text, on every rank (one message where it is empty)
   static std::string broadcast(const std::string& text, int from);
   // Every rank's values, in rank order, on the root (empty elsewhere): rank r's are
   // values[offsets[r] .. offsets[r + 1]). Kept by the caller: its memory is reused.
@@ -36,6 +38,8 @@ class Ranks {
     const double* end(int r) const { return values.data() + offsets[r + 1]; }
   };
   static void gather(const std::vector<double>& mine, Gathered& all);
+  // The same where every rank knows each rank's count (one message fewer).
+  static void gather(const std::vector<double>& mine, Gathered& all, const std::vector<int>& counts);
   // The same on every rank.
   static void allgather(const std::vector<double>& mine, Gathered& all);
   // Each entry summed over the ranks.

@@ -346,7 +346,7 @@ void Solver<Model>::start_stage(int stage, bool from_outside) {
 
 template <FlowModel Model>
 double Solver<Model>::stage_fluxes() {
-  { PhaseClock clock(times.seconds[1]); reconstruct(active_.cells().data(), static_cast<int>(active_.cells().size())); }
+  { PhaseClock clock(times.seconds[1]); reconstruct_stage(); }
   PhaseClock clock(times.seconds[2]);
   const double dt = compute_fluxes(active_.edges().data(), static_cast<int>(active_.edges().size()));
   if (!gate_edges_.empty()) apply_gate();
@@ -458,18 +458,11 @@ double Solver<Model>::global_step(double dt_max) {
     PhaseClock clock(times.seconds[3]);
     if (options_.draining) compute_drain_factors(U_.data(), dt);  // and the fraction's limits
     else if constexpr (has_fraction) compute_fraction_limits(U_.data(), dt);
-    outflow += rk.increment_weight[stage] * (exchange_ ? stage_outflow_distributed(dt) : stage_outflow(dt));
+    if (exchange_) owned_outflow_parts(dt);
+    else outflow += rk.increment_weight[stage] * stage_outflow(dt);
     if (!budget_cells_.empty()) budget_explicit(stage, dt, rk);
     source += rk.implicit_weight[stage] * update(U_.data(), U0_.data(), rk.start_weight[stage], dt, U_.data());
-    if (exchange_) {  // a failure on any rank ends the step on every rank
-      const std::string failure = exchange_->first_failure(bad_cell_, bad_message_);
-      bad_cell_ = -1;
-      if (!failure.empty()) {
-        U_ = U0_;
-        primitives_current_ = false;
-        throw RunFailure(failure);
-      }
-    }
+    if (exchange_) outflow += rk.increment_weight[stage] * finish_distributed_stage();
     if (!budget_cells_.empty()) budget_rest(stage, rk);
   }
   const double step_length = to_dt_max ? dt_max : rk.length * dt;  // (dt_max / 3) * 3 may miss it by an ulp
@@ -512,50 +505,38 @@ void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankEx
 }
 
 template <FlowModel Model>
-void Solver<Model>::receive_halo(int stage) {
-  const int n = mesh_.n_cells;
-  if (!primitives_current_) compute_primitives(U_.data());  // the start of a run or after a change from outside
-  exchange_->exchange(U_.data(), NC, n, received_);
-  // the received states; at the step's start also the step's start state. A cell's record is
-  // made again only where its state changed (this rank's own update of a ghost, or the last
-  // exchange, may have given it these bits already: then its record is theirs)
-  const double* in = received_.data();
-  for (const auto& peer : decomposition_->peers)
-    for (const int c : peer.recv) {
-      bool same = true;
-      for (int v = 0; v < NC; ++v) {
-        double& u = U_[static_cast<std::size_t>(v) * n + c];
-        same = same && std::memcmp(&u, &in[v], sizeof(double)) == 0;
-        u = in[v];
-        if (stage == 0) U0_[static_cast<std::size_t>(v) * n + c] = in[v];
-      }
-      if (!same) {
-        double* record = &cell_[static_cast<std::size_t>(c) * NS];
-        cell_primitives(c, in, record);
-        std::copy_n(record, NS, &next_[static_cast<std::size_t>(c) * NS]);
-      }
-      in += NC;
-    }
-}
-
-template <FlowModel Model>
-double Solver<Model>::stage_outflow_distributed(double dt) {
-  // each boundary edge's two factors from its cell's owner, then summed as stage_outflow sums
+void Solver<Model>::owned_outflow_parts(double dt) {
+  // each boundary edge's two factors from its cell's owner; +inf on every other rank
   const std::size_t nb = boundary_edges_.size();
-  outflow_parts_.assign(2 * nb, 0.0);
+  outflow_parts_.assign(2 * nb, INFINITY);
   for (std::size_t k = 0; k < nb; ++k) {
     const int e = boundary_edges_[k];
     const int c = mesh_.edge_cells[e][0];
-    if (!active_.edge_in(e) || !decomposition_->owned[c]) continue;
-    const double H = flux_[static_cast<std::size_t>(e) * NC];
+    if (!decomposition_->owned[c]) continue;
+    const bool in = active_.edge_in(e);
+    const double H = in ? flux_[static_cast<std::size_t>(e) * NC] : 0.0;
     const double f = options_.draining && H > 0.0 ? drain_[c] : 1.0;
-    outflow_parts_[2 * k] = dt * mesh_.edge_length[e] * f;
+    outflow_parts_[2 * k] = in ? dt * mesh_.edge_length[e] * f : 0.0;
     outflow_parts_[2 * k + 1] = H;
   }
-  exchange_->combine_disjoint(outflow_parts_.data(), static_cast<int>(2 * nb));
-  // the edges out of the serial run's active set add zeros: no bit changes (the sum is never -0)
+}
+
+template <FlowModel Model>
+double Solver<Model>::finish_distributed_stage() {
+  // one reduction: the outflow's parts from their owners, and a failure on any rank, which ends
+  // the step on every rank
+  const std::string failure =
+      exchange_->finish_stage(outflow_parts_.data(), static_cast<int>(outflow_parts_.size()), bad_cell_, bad_message_);
+  bad_cell_ = -1;
+  if (!failure.empty()) {
+    U_ = U0_;
+    primitives_current_ = false;
+    throw RunFailure(failure);
+  }
+  // summed as stage_outflow sums; the edges out of the serial run's active set add zeros: no
+  // bit changes (the sum is never -0)
   double out = 0.0;
-  for (std::size_t k = 0; k < nb; ++k) out = std::fma(outflow_parts_[2 * k], outflow_parts_[2 * k + 1], out);
+  for (std::size_t k = 0; k < outflow_parts_.size(); k += 2) out = std::fma(outflow_parts_[k], outflow_parts_[k + 1], out);
   return out;
 }
 

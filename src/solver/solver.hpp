@@ -304,14 +304,25 @@ class Solver {
   double gate_opening_ = 0.0;
   const Decomposition* decomposition_ = nullptr;
   RankExchange* exchange_ = nullptr;
-  std::vector<double> received_;      // receive_halo's: the received cells' states
+  // receive_halo's: at a later stage, the active cells that read a received cell (after it
+  // reconstructed the others). (New members of this class go where they change no other's
+  // place: GCC then compiles the constructor's arithmetic as before, and the serial bits stay.)
+  std::vector<int> late_cells_;
   std::vector<double> outflow_parts_;  // per boundary edge: the two factors of its part of the stage's outflow
-  void receive_halo(int stage);      // the ghosts' states of this stage from their owners
-  double stage_outflow_distributed(double dt);  // stage_outflow's sum, over the owners' edges
-  // the lowest owned cell whose stored state is bad (negative: none) and its diagnosis
+  // the ghosts' states of this stage from their owners; at a later stage, while they travel,
+  // the reconstruction of the active cells that read none of them
+  void receive_halo(int stage);
+  // the stage's reconstruction: the active cells, or those receive_halo left (late_cells_)
+  [[gnu::noinline]] void reconstruct_stage();
+  // stage_outflow's parts of this rank's owned edges (before the update), and after it one
+  // reduction over the ranks: the parts, and any rank's failure (thrown); returns the stage's outflow
+  void owned_outflow_parts(double dt);
+  double finish_distributed_stage();
   std::vector<double> all_cfl_radius_, all_film_dt_bound_;  // the whole mesh's (set_decomposition)
   int seedable_cells_ = 0;           // Decomposition::seedable's count
   bool all_seedable_live_ = false;   // the last active set was built with every such cell live
+  bool early_reconstructed_ = false; // receive_halo reconstructed the stage's active cells but late_cells_
+  // the lowest owned cell whose stored state is bad (negative: none) and its diagnosis
   long bad_cell_ = -1;
   std::string bad_message_;
   std::vector<int> budget_cells_;

@@ -4,7 +4,7 @@
 # 2-core machine) against the plain run: the final checkpoint, the maps, the diagnostics, loads
 # and summaries byte for byte, and the last output: on 2 ranks gathered (--gather-output) the
 # same bytes, on 3 and 4 its .pvtu's pieces the same cells and fields (pieces_check.py); the
-# .pvd of pieces opens in ParaView.
+# .pvd of pieces opens in ParaView. The flume's probes on 3 ranks are the serial run's.
 # They repartition as the flow moves; the static partition and 2 ranks of 2 OpenMP threads give
 # the serial bits too; a 3-rank checkpoint continues on 2 ranks to the serial run's bits. A run
 # that breaks down ends every rank with exit 3 and one diagnosis, the serial one; SIGTERM to the
@@ -120,6 +120,18 @@ for n in 2 3; do
   code=$?
   if [ $code -eq 0 ] && same_run stress_dam_break_dry "$work/wet.serial" "$work/wet.$n"; then ok; else no "wet dam break on $n ranks (exit $code): not the serial bits: $(tail -3 "$work/wet.$n.log")"; fi
 done
+
+# the mixture with probes (written by the root from their cells' owners): the flume to 1 s on 3
+# ranks, its probes, diagnostics and checkpoint the serial run's
+args=("$src/scenes/usgs_flume.toml" --quiet --threads 1 --set time.end=1.0)
+"$granfv" run "${args[@]}" --out "$work/flume.serial" > "$work/flume.serial.log" 2>&1 || no "flume serial: $(cat "$work/flume.serial.log")"
+"${mpirun[@]}" -n 3 "$granfv" run "${args[@]}" --out "$work/flume.3" > "$work/flume.3.log" 2>&1
+code=$?
+[ "$(wc -l < "$work/flume.serial/usgs_flume_probes.csv")" -gt 100 ] && [ $code -eq 0 ] &&
+  cmp -s "$work/flume.serial/usgs_flume_probes.csv" "$work/flume.3/usgs_flume_probes.csv" &&
+  cmp -s <(cut -d, -f1-8 "$work/flume.serial/usgs_flume_diagnostics.csv") <(cut -d, -f1-8 "$work/flume.3/usgs_flume_diagnostics.csv") &&
+  /usr/bin/python3 "$src/tests/mpi/same_checkpoint.py" "$work/flume.serial/usgs_flume.ckpt" "$work/flume.3/usgs_flume.ckpt" > /dev/null &&
+  ok || no "flume on 3 ranks (exit $code): probes, diagnostics or checkpoint not the serial run's: $(tail -3 "$work/flume.3.log")"
 
 # a 3-rank checkpoint at t = 0.15 continued on 2 ranks to 0.3: the serial run's 0.3
 args=("$src/scenes/chute_dam_dry.toml" --quiet "${coarse[@]}" --set "time.output_times=[0.15]")

@@ -54,13 +54,19 @@ TEST(Decomposition, RanksOwnWholeBlocksAndExchangeWhatTheOthersNeed) {
         EXPECT_EQ(peer.recv, back->send);
         for (int c : peer.recv) EXPECT_TRUE(d[r].region[c] && !d[r].owned[c] && other.owned[c]);
       }
-    // every ghost is received from its owner
+    // every ghost is received from its owner, and marked so
     for (int r = 0; r < ranks; ++r) {
       std::vector<char> received(m.n_cells, 0);
       for (const auto& peer : d[r].peers)
         for (int c : peer.recv) received[c] = 1;
-      for (int c = 0; c < m.n_cells; ++c)
+      for (int c = 0; c < m.n_cells; ++c) {
         if (d[r].region[c] && !d[r].owned[c]) EXPECT_TRUE(received[c]) << "ghost " << c << " of rank " << r;
+        // the per-cell marks the halo's overlap reads: the received cells, and those beside one
+        EXPECT_EQ(d[r].received[c], received[c]) << "cell " << c << " of rank " << r;
+        bool beside = received[c];
+        for (const int nb : m.cell_neighbors[c]) beside = beside || (nb >= 0 && received[nb]);
+        EXPECT_EQ(d[r].beside_received[c], beside) << "cell " << c << " of rank " << r;
+      }
     }
   }
 }
