@@ -47,30 +47,26 @@ def main():
     print(f"{cells} cells; {a.ns:g} ns per cell-step; alpha {a.alpha * 1e6:g} us, beta {a.beta / 1e9:g} GB/s")
     if a.as_built:
         print("| ranks | cells per rank | messages per step | collectives per step | bytes per step per rank | compute [ms] | comm [ms] | efficiency | overlapped |")
-        print("|---|---|---|---|---|---|---|---|---|")
-        for r in rows:
-            p = int(r["parts"])
-            halo1, halo2, nb = int(r["halo_depth1"]), int(r["halo_depth2"]), int(r["most_neighbours"])
-            compute = cells / p * float(r["imbalance"]) * a.ns * 1e-9
-            stage_bytes = 4.5 * halo2 * 24 / p
-            exchange = nb * a.alpha + stage_bytes / a.beta
-            comm = 2 * exchange + a.collectives * math.log2(p) * a.alpha
-            interior = max(0.0, 1.0 - halo1 / cells)  # the cells beyond a part's first ring, roughly
-            hidden = min(exchange, a.reconstruct_share / 2 * compute * interior)
-            print(f"| {p} | {cells // p} | {2 * nb} | {a.collectives} | {2 * stage_bytes:.3g} | {compute * 1e3:.3g} | {comm * 1e3:.3g} | "
-                  f"{compute / (compute + comm):.3f} | {compute / (compute + comm - hidden):.3f} |")
-        return
-    print("| ranks | cells per rank | halo (depth 2) per rank | messages per step | bytes per step per rank | compute [ms] | comm [ms] | efficiency | overlapped |")
+    else:
+        print("| ranks | cells per rank | halo (depth 2) per rank | messages per step | bytes per step per rank | compute [ms] | comm [ms] | efficiency | overlapped |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         p = int(r["parts"])
         halo1, halo2, nb = int(r["halo_depth1"]), int(r["halo_depth2"]), int(r["most_neighbours"])
         compute = cells / p * float(r["imbalance"]) * a.ns * 1e-9
-        nbytes = 2 * (halo2 * 32 + halo1 * 8) / p
-        comm = 2 * 2 * nb * a.alpha + nbytes / a.beta + math.log2(p) * a.alpha
-        print(f"| {p} | {cells // p} | {halo2 // p} | {4 * nb} | {nbytes:.3g} | {compute * 1e3:.3g} | {comm * 1e3:.3g} | "
-              f"{compute / (compute + comm):.3f} | {compute / max(compute, comm):.3f} |")
-
+        if a.as_built:
+            stage_bytes = 4.5 * halo2 * 24 / p
+            exchange = nb * a.alpha + stage_bytes / a.beta
+            comm = 2 * exchange + a.collectives * math.log2(p) * a.alpha
+            interior = max(0.0, 1.0 - halo1 / cells)  # the cells beyond a part's first ring, roughly
+            hidden = min(exchange, a.reconstruct_share / 2 * compute * interior)
+            print(f"| {p} | {cells // p} | {2 * nb} | {a.collectives} | {2 * stage_bytes:.3g} | {compute * 1e3:.3g} | "
+                  f"{comm * 1e3:.3g} | {compute / (compute + comm):.3f} | {compute / (compute + comm - hidden):.3f} |")
+        else:
+            nbytes = 2 * (halo2 * 32 + halo1 * 8) / p
+            comm = 2 * 2 * nb * a.alpha + nbytes / a.beta + math.log2(p) * a.alpha
+            print(f"| {p} | {cells // p} | {halo2 // p} | {4 * nb} | {nbytes:.3g} | {compute * 1e3:.3g} | {comm * 1e3:.3g} | "
+                  f"{compute / (compute + comm):.3f} | {compute / max(compute, comm):.3f} |")
 
 if __name__ == "__main__":
     main()
