@@ -485,8 +485,11 @@ class Run {
   // (pack_step_records), which the root then gathers without asking for it.
   int agree_on_step(double dt, int first_too_fast) {
     const int ranks = Ranks::size(), me = Ranks::rank();
+    const std::vector<int>& active = solver_.active_cell_list();
+    const int na = static_cast<int>(active.size());
     long owned_active = 0;
-    for (const int c : solver_.active_cell_list()) owned_active += decomposition_.owned[c];
+#pragma omp parallel for schedule(static) reduction(+ : owned_active)
+    for (int k = 0; k < na; ++k) owned_active += decomposition_.owned[active[k]];
     pack_step_records(dt);
     agreed_.assign(2 + 2 * static_cast<std::size_t>(ranks), INFINITY);
     agreed_[0] = stop_requested() ? -1.0 : 0.0;

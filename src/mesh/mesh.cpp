@@ -196,6 +196,70 @@ void require_valid_mesh(const RawMesh& raw) {
   }
 }
 
+SubMesh sub_mesh(const Mesh& mesh, const std::vector<unsigned char>& keep, const std::string& rim_name) {
+  SubMesh sub;
+  Mesh& m = sub.mesh;
+  m.source = mesh.source;
+  m.boundary_names = mesh.boundary_names;
+  m.boundary_names.push_back(rim_name);
+  const int rim = static_cast<int>(mesh.boundary_names.size());
+  m.region_names = mesh.region_names;
+  std::vector<int> local_cell(mesh.n_cells, -1), local_node(mesh.node_x.size(), -1), local_edge(mesh.n_edges, -1);
+  for (int c = 0; c < mesh.n_cells; ++c)
+    if (keep[c]) local_cell[c] = static_cast<int>(sub.cell.size()), sub.cell.push_back(c);
+  m.n_cells = static_cast<int>(sub.cell.size());
+  // the nodes in their order; the edges in theirs
+  for (const int c : sub.cell)
+    for (const int v : mesh.cell_nodes[c]) local_node[v] = 0;
+  for (std::size_t v = 0; v < local_node.size(); ++v)
+    if (local_node[v] == 0) {
+      local_node[v] = static_cast<int>(m.node_x.size());
+      m.node_x.push_back(mesh.node_x[v]);
+      m.node_y.push_back(mesh.node_y[v]);
+      m.node_b.push_back(mesh.node_b[v]);
+    }
+  for (int e = 0; e < mesh.n_edges; ++e) {
+    const int l = mesh.edge_cells[e][0], r = mesh.edge_cells[e][1];
+    const bool keep_l = keep[l], keep_r = r >= 0 && keep[r];
+    if (!keep_l && !keep_r) continue;
+    local_edge[e] = m.n_edges++;
+    sub.edge.push_back(e);
+    const double flip = keep_l ? 1.0 : -1.0;  // the kept cell left: the normal out of it
+    const int a = mesh.edge_nodes[e][keep_l ? 0 : 1], b = mesh.edge_nodes[e][keep_l ? 1 : 0];
+    m.edge_nodes.push_back({local_node[a], local_node[b]});
+    m.edge_length.push_back(mesh.edge_length[e]);
+    m.edge_nx.push_back(flip * mesh.edge_nx[e]);
+    m.edge_ny.push_back(flip * mesh.edge_ny[e]);
+    if (keep_l && keep_r) {
+      m.edge_cells.push_back({local_cell[l], local_cell[r]});
+      m.edge_boundary.push_back(-1);
+    } else {
+      m.edge_cells.push_back({local_cell[keep_l ? l : r], -1});
+      m.edge_boundary.push_back(r < 0 ? mesh.edge_boundary[e] : rim);
+    }
+  }
+  for (const int c : sub.cell) {
+    std::array<int, 3> nodes, edges, neighbors;
+    for (int i = 0; i < 3; ++i) {
+      nodes[i] = local_node[mesh.cell_nodes[c][i]];
+      edges[i] = local_edge[mesh.cell_edges[c][i]];
+      const int nb = mesh.cell_neighbors[c][i];
+      neighbors[i] = nb >= 0 ? local_cell[nb] : -1;
+    }
+    m.cell_nodes.push_back(nodes);
+    m.cell_edges.push_back(edges);
+    m.cell_neighbors.push_back(neighbors);
+    m.area.push_back(mesh.area[c]);
+    m.centroid_x.push_back(mesh.centroid_x[c]);
+    m.centroid_y.push_back(mesh.centroid_y[c]);
+    m.inradius.push_back(mesh.inradius[c]);
+    m.cell_bed.push_back(mesh.cell_bed[c]);
+    m.cell_bed_gradient.push_back(mesh.cell_bed_gradient[c]);
+    m.cell_region.push_back(mesh.cell_region[c]);
+  }
+  return sub;
+}
+
 Mesh build_mesh(const RawMesh& raw, bool renumber) {
   require_valid_mesh(raw);
   const int nt = static_cast<int>(raw.triangles.size());

@@ -197,3 +197,62 @@ TEST(Determinism, StepsOfFilmsAloneAreSetByTheFilmsEdges) {
   EXPECT_EQ(t_active, t_all);
   EXPECT_LT(t_all, 250.0);  // the films' edges did limit the step below dt_max = 1 s
 }
+
+TEST(Determinism, ASolverOnASubMeshGivesItsInnerCellsTheWholeMeshsBits) {
+  // What a rank holding only its region would compute (docs/distributed.md, "What is not
+  // built"): the part of the mesh left of x = 0.55 m, renumbered, its cut edges walls, the cut
+  // through the released cap (its centre at 0.5 m), so the walls reflect the flow. A step
+  // reads 9 rings of cells at most (halo_depth_for(2)), so after K steps every cell farther
+  // than 9 K rings from the cut must hold the whole mesh's bits: the numbering changes none.
+  const Mesh mesh = test::rectangle(0.0, 1.915, -0.55, 0.55, 0.008, [](double x, double y) {
+    return std::max(0.0, 0.02 - 4.0 * ((x - 0.9) * (x - 0.9) + y * y));  // a bump the flow meets
+  });
+  std::vector<unsigned char> keep(mesh.n_cells);
+  for (int c = 0; c < mesh.n_cells; ++c) keep[c] = mesh.centroid_x[c] < 0.55;
+  const SubMesh part = sub_mesh(mesh, keep, "cut");
+  ASSERT_EQ(part.mesh.boundary_names.back(), "cut");
+  DryModel::Parameters p;
+  p.basal_friction_angle = 24 * deg;
+  const auto start = [&](const Mesh& m) {
+    Solver<DryModel> s(m, darmstadt, DryModel(p), SchemeOptions{}, test::walls(m));
+    InitialCondition ic;
+    ic.kind = "spherical_cap", ic.center = {0.5, 0.0}, ic.radius = 0.3, ic.offset = 0.178;
+    set_initial_state(s, ic);
+    return s;
+  };
+  Solver<DryModel> whole = start(mesh), local = start(part.mesh);
+  // one step length for both (below either's stability bound: the bound is a minimum over
+  // different edges)
+  Solver<DryModel> probe = start(mesh);
+  const double dt = 0.5 * probe.step(1.0);
+  constexpr int steps = 4;
+  for (int k = 0; k < steps; ++k) {
+    ASSERT_EQ(whole.step(dt), dt);
+    ASSERT_EQ(local.step(dt), dt);
+  }
+  // rings from the cut, over the part's cells
+  const int n = part.mesh.n_cells, cut = static_cast<int>(part.mesh.boundary_names.size()) - 1;
+  std::vector<int> ring(n, -1), front;
+  for (int c = 0; c < n; ++c)
+    for (const int e : part.mesh.cell_edges[c])
+      if (part.mesh.edge_boundary[e] == cut && ring[c] < 0) ring[c] = 0, front.push_back(c);
+  ASSERT_FALSE(front.empty());
+  for (std::size_t k = 0; k < front.size(); ++k)
+    for (const int nb : part.mesh.cell_neighbors[front[k]])
+      if (nb >= 0 && ring[nb] < 0) ring[nb] = ring[front[k]] + 1, front.push_back(nb);
+  int compared = 0, moved = 0, near_cut_differ = 0;
+  for (int c = 0; c < n; ++c) {
+    if (ring[c] <= 9 * steps) {
+      near_cut_differ += local.cons(1)[c] != whole.cons(1)[part.cell[c]];
+      continue;
+    }
+    ++compared;
+    const int g = part.cell[c];
+    moved += whole.cons(1)[g] != 0.0;
+    for (int v = 0; v < DryModel::n_cons; ++v)
+      ASSERT_EQ(local.cons(v)[c], whole.cons(v)[g]) << "cell " << c << " (whole mesh " << g << "), component " << v;
+  }
+  EXPECT_GT(compared, n / 2);
+  EXPECT_GT(moved, 500);           // the cap flows: the comparison sees moving material
+  EXPECT_GT(near_cut_differ, 100);  // and the walls do change the cells near the cut
+}
