@@ -5,15 +5,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstring>
 
 #include "models/registry.hpp"
-#include "solver/solver_inline.hpp"
 
 namespace granfv {
-
-using namespace solver_detail;
 
 template <FlowModel Model>
 void Solver<Model>::receive_halo(int stage) {
