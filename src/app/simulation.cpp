@@ -282,20 +282,25 @@ class Run {
     out.resize(decomposition_.owned_cells.size() * cell_width);
     double* at = out.data();
     for (const int c : decomposition_.owned_cells) {
-      for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_.cons(v)[c];
-      recorder_.peaks(c, at + Model::n_cons);
+      pack_cell(c, at);
       at += cell_width;
     }
   }
   void unpack_cells(int r) {
-    double* U[Model::n_cons];
-    for (int v = 0; v < Model::n_cons; ++v) U[v] = solver_.mutable_cons(v);
     const double* in = gathered_cells_.begin(r);
     for (const int c : owned_by_[r]) {
-      for (int v = 0; v < Model::n_cons; ++v) U[v][c] = in[v];
-      recorder_.set_peaks(c, in + Model::n_cons);
+      unpack_cell(c, in);
       in += cell_width;
     }
+  }
+  // one cell's record of cell_width: its state, its peaks
+  void pack_cell(int c, double* at) const {
+    for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_.cons(v)[c];
+    recorder_.peaks(c, at + Model::n_cons);
+  }
+  void unpack_cell(int c, const double* in) {
+    for (int v = 0; v < Model::n_cons; ++v) solver_.mutable_cons(v)[c] = in[v];
+    recorder_.set_peaks(c, in + Model::n_cons);
   }
 
   // Distributed: the cells out of this rank's region emptied (never read for an owned cell; so
@@ -596,9 +601,11 @@ class Run {
     }
   }
 
-  // Distributed: this rank's part of the mesh, the blocks weighted (empty: by their cells).
-  void partition(const std::vector<int>& block_weights) {
-    decomposition_ = decompose(mesh_, Ranks::size(), Ranks::rank(), tableau_of(sc_.numerics.time_integrator).stages, block_weights);
+  // Distributed: this rank's part of the mesh, the blocks weighted (empty: by their cells);
+  // a repartition's parts keep as many of the previous owners' blocks as they can.
+  void partition(const std::vector<int>& block_weights, const std::vector<int>& previous_owner = {}) {
+    decomposition_ = decompose(mesh_, Ranks::size(), Ranks::rank(), tableau_of(sc_.numerics.time_integrator).stages, block_weights,
+                               previous_owner);
     piece_vtu_.reset();  // its cells were the last partition's
     exchange_ = Ranks::exchange(decomposition_);
     solver_.set_decomposition(decomposition_, *exchange_);
@@ -628,12 +635,33 @@ class Run {
       if (decomposition_.owned[c]) ++weights[c / B];
     Ranks::sum(weights);
     for (int& w : weights) ++w;
-    pack_owned_cells(gather_send_);
-    Ranks::allgather(gather_send_, gathered_cells_);
-    for (int r = 0; r < Ranks::size(); ++r)
-      if (r != Ranks::rank()) unpack_cells(r);
-    partition(weights);
-    gathered_ = untrimmed_ = true;
+    const std::vector<int> old_owner = decomposition_.block_owner;
+    partition(weights, old_owner);
+    // the cells of the new region that another rank owned, with their peaks, from that rank (an
+    // owner's cells are current after a step): the requests by old owner, then the answers
+    const int ranks = Ranks::size(), me = Ranks::rank();
+    std::vector<std::vector<double>> wanted(ranks), asked, answers(ranks), answered;
+    for (int c = 0; c < n; ++c)
+      if (decomposition_.region[c] && old_owner[c / B] != me) wanted[old_owner[c / B]].push_back(c);
+    Ranks::all_to_all(wanted, asked);
+    for (int r = 0; r < ranks; ++r) {
+      answers[r].resize(asked[r].size() * cell_width);
+      double* at = answers[r].data();
+      for (const double cell : asked[r]) {
+        pack_cell(static_cast<int>(cell), at);
+        at += cell_width;
+      }
+    }
+    Ranks::all_to_all(answers, answered);
+    for (int q = 0; q < ranks; ++q) {
+      const double* in = answered[q].data();
+      for (const double cell : wanted[q]) {
+        unpack_cell(static_cast<int>(cell), in);
+        in += cell_width;
+      }
+    }
+    gathered_ = false;
+    untrimmed_ = true;  // the old region's ghosts that the new one left out
     last_repartition_ = solver_.steps;
     ++sum_.repartitions;
   }

@@ -137,16 +137,24 @@ void Ranks::gather(const std::vector<double>& mine, Gathered& all, const std::ve
 void Ranks::min(std::vector<double>& values) {
   if (started) MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
 }
-void Ranks::allgather(const std::vector<double>& mine, Gathered& all) {
-  if (!started) return gather(mine, all);
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(world_size);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  all.offsets.assign(world_size + 1, 0);
-  for (int r = 0; r < world_size; ++r) all.offsets[r + 1] = all.offsets[r] + counts[r];
-  all.values.resize(all.offsets[world_size]);
-  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.values.data(), counts.data(), all.offsets.data(), MPI_DOUBLE,
-                 MPI_COMM_WORLD);
+void Ranks::all_to_all(const std::vector<std::vector<double>>& to, std::vector<std::vector<double>>& from) {
+  if (!started) {
+    from = to;
+    return;
+  }
+  std::vector<int> send_counts(world_size), recv_counts(world_size), send_at(world_size + 1, 0), recv_at(world_size + 1, 0);
+  for (int r = 0; r < world_size; ++r) send_counts[r] = static_cast<int>(to[r].size());
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 0; r < world_size; ++r) {
+    send_at[r + 1] = send_at[r] + send_counts[r];
+    recv_at[r + 1] = recv_at[r] + recv_counts[r];
+  }
+  std::vector<double> out(send_at[world_size]), in(recv_at[world_size]);
+  for (int r = 0; r < world_size; ++r) std::copy(to[r].begin(), to[r].end(), out.begin() + send_at[r]);
+  MPI_Alltoallv(out.data(), send_counts.data(), send_at.data(), MPI_DOUBLE, in.data(), recv_counts.data(), recv_at.data(),
+                MPI_DOUBLE, MPI_COMM_WORLD);
+  from.assign(world_size, {});
+  for (int r = 0; r < world_size; ++r) from[r].assign(in.begin() + recv_at[r], in.begin() + recv_at[r + 1]);
 }
 void Ranks::sum(std::vector<int>& values) {
   if (started) MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
@@ -172,7 +180,7 @@ void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
 }
 void Ranks::gather(const std::vector<double>& mine, Gathered& all, const std::vector<int>&) { gather(mine, all); }
 void Ranks::min(std::vector<double>&) {}
-void Ranks::allgather(const std::vector<double>& mine, Gathered& all) { gather(mine, all); }
+void Ranks::all_to_all(const std::vector<std::vector<double>>& to, std::vector<std::vector<double>>& from) { from = to; }
 void Ranks::sum(std::vector<int>&) {}
 std::unique_ptr<RankExchange> Ranks::exchange(const Decomposition&) {
   throw std::logic_error("Ranks::exchange: this build has no MPI");

@@ -40,8 +40,8 @@ class Ranks {
   static void gather(const std::vector<double>& mine, Gathered& all);
   // The same where every rank knows each rank's count (one message fewer).
   static void gather(const std::vector<double>& mine, Gathered& all, const std::vector<int>& counts);
-  // The same on every rank.
-  static void allgather(const std::vector<double>& mine, Gathered& all);
+  // to[q] sent to rank q; from[q] what rank q sent this one (every rank calls it).
+  static void all_to_all(const std::vector<std::vector<double>>& to, std::vector<std::vector<double>>& from);
   // Each entry summed over the ranks.
   static void sum(std::vector<int>& values);
 

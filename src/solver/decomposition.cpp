@@ -51,6 +51,26 @@ std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector
   return owner;
 }
 
+std::vector<int> relabel_parts(const std::vector<int>& owner, const std::vector<int>& previous, int ranks) {
+  std::map<std::pair<int, int>, int> shared;  // (part, old rank): blocks
+  for (std::size_t b = 0; b < owner.size(); ++b) ++shared[{owner[b], previous[b]}];
+  std::vector<std::pair<int, std::pair<int, int>>> pairs;
+  for (const auto& [key, count] : shared) pairs.push_back({count, key});
+  std::stable_sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<int> label(ranks, -1), taken(ranks, 0);
+  for (const auto& [count, key] : pairs)
+    if (label[key.first] < 0 && !taken[key.second]) label[key.first] = key.second, taken[key.second] = 1;
+  int next = 0;
+  for (int p = 0; p < ranks; ++p) {
+    if (label[p] >= 0) continue;
+    while (taken[next]) ++next;
+    label[p] = next, taken[next] = 1;
+  }
+  std::vector<int> relabelled(owner.size());
+  for (std::size_t b = 0; b < owner.size(); ++b) relabelled[b] = label[owner[b]];
+  return relabelled;
+}
+
 namespace {
 
 // ring[c] for the cells within depth rings of the seeds (ring 0), by paths through cells where
@@ -72,12 +92,14 @@ std::vector<int> rings_from(const Mesh& mesh, const std::vector<int>& seeds, int
 
 }  // namespace
 
-Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights) {
+Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights,
+                        const std::vector<int>& previous_owner) {
   Decomposition d;
   d.rank = rank;
   d.ranks = ranks;
   d.halo_depth = halo_depth_for(stages);
   d.block_owner = partition_blocks(mesh, ranks, block_weights);
+  if (!previous_owner.empty()) d.block_owner = relabel_parts(d.block_owner, previous_owner, ranks);
   const int n = mesh.n_cells;
   std::vector<int> ring(n, -1);
   for (int c = 0; c < n; ++c)

@@ -41,8 +41,16 @@ inline int halo_depth_for(int stages) { return 3 + 3 * stages; }
 inline int seed_depth_for(int stages) { return 3 + stages; }
 
 // Rank `rank` of `ranks`. Deterministic for a mesh, rank count and weights (METIS seeded).
-// block_weights: per block, its expected cost (empty: its cells).
-Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights = {});
+// block_weights: per block, its expected cost (empty: its cells). previous_owner (a
+// repartition's; empty: none): the parts are numbered so that each keeps as many of its rank's
+// blocks as it can (relabel_parts), which keeps the cells that change owner few.
+Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights = {},
+                        const std::vector<int>& previous_owner = {});
+
+// The parts of owner renumbered to overlap previous most: the pairs (new part, old rank) by
+// the blocks they share, most first, each part and rank matched once (greedy); a part without
+// a match takes the lowest rank left. The same on every rank.
+std::vector<int> relabel_parts(const std::vector<int>& owner, const std::vector<int>& previous, int ranks);
 
 // The owner of every block (the first part of decompose(): the same on every rank).
 std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector<int>& block_weights = {});

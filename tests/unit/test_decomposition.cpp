@@ -91,3 +91,39 @@ TEST(Decomposition, WeightedBlocksBalanceTheirWeights) {
   EXPECT_GT(std::max(count[0], count[1]), 1.5 * std::min(count[0], count[1])) << "the light blocks go to one rank";
   EXPECT_THROW(partition_blocks(m, 2, std::vector<int>(blocks - 1, 1)), std::invalid_argument);
 }
+
+TEST(Decomposition, ARepartitionKeepsThePreviousOwnersBlocks) {
+  // relabel_parts: a renumbering of the parts that keeps each rank's blocks where it can
+  const std::vector<int> previous = {0, 0, 1, 1, 2, 2, 3, 3};
+  EXPECT_EQ(relabel_parts({2, 2, 3, 3, 0, 0, 1, 1}, previous, 4), previous);  // the same parts, other labels
+  const std::vector<int> shifted = relabel_parts({1, 1, 1, 0, 0, 2, 3, 3}, previous, 4);
+  EXPECT_EQ(shifted, (std::vector<int>{0, 0, 0, 1, 1, 2, 3, 3}));
+  // a flow that moves: METIS's parts for new weights, numbered anew, against the same parts
+  // relabelled; every rank's count of parts the same, and the blocks that change owner fewer
+  const Mesh m = test::rectangle(0, 2, 0, 1, 0.02);
+  const int blocks = (m.n_cells + ActiveSet::block_cells - 1) / ActiveSet::block_cells;
+  std::vector<int> before(blocks), after(blocks);
+  for (int b = 0; b < blocks; ++b) {
+    const double x = m.centroid_x[b * ActiveSet::block_cells];
+    before[b] = x < 0.6 ? 40 : 1, after[b] = x > 0.3 && x < 0.9 ? 40 : 1;
+  }
+  int total_kept = 0, total_fresh = 0;  // 27 + 45 + 51 against 27 + 145 + 63 blocks when written
+  for (const int ranks : {2, 3, 4}) {
+    const std::vector<int> old_owner = partition_blocks(m, ranks, before), fresh = partition_blocks(m, ranks, after);
+    const std::vector<int> kept = relabel_parts(fresh, old_owner, ranks);
+    std::vector<int> fresh_count(ranks), kept_count(ranks);
+    int moved_fresh = 0, moved_kept = 0;
+    for (int b = 0; b < blocks; ++b) {
+      ++fresh_count[fresh[b]], ++kept_count[kept[b]];
+      moved_fresh += fresh[b] != old_owner[b], moved_kept += kept[b] != old_owner[b];
+    }
+    std::sort(fresh_count.begin(), fresh_count.end());
+    std::sort(kept_count.begin(), kept_count.end());
+    EXPECT_EQ(kept_count, fresh_count) << ranks << " ranks: a renumbering, the same parts";
+    EXPECT_LE(moved_kept, moved_fresh) << ranks << " ranks";
+    total_kept += moved_kept, total_fresh += moved_fresh;
+    const Decomposition d = decompose(m, ranks, 0, 2, after, old_owner);
+    EXPECT_EQ(d.block_owner, kept);
+  }
+  EXPECT_LT(total_kept, 0.7 * total_fresh);
+}
