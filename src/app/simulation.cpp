@@ -625,7 +625,7 @@ class Run {
   }
 
   // Distributed: the blocks partitioned again by the cells the last step computed (a block's
-  // weight: 1 + its active cells), once every rank holds every cell's state and peaks. The
+  // weight: 1 + its active cells), then each rank's new region filled from the old owners. The
   // results do not depend on the partition: the same bits.
   void repartition() {
     constexpr int B = Solver<Model>::block_cells;
