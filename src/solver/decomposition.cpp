@@ -108,19 +108,20 @@ Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const
   d.owned.assign(n, 0);
   d.region.assign(n, 0);
   d.seedable.assign(n, 0);
-  d.received.assign(n, 0);
   std::map<int, std::vector<int>> received;  // per other rank: its cells in this region, ascending
   for (int c = 0; c < n; ++c) {
     d.owned[c] = ring[c] == 0;
     d.region[c] = ring[c] >= 0;
     d.seedable[c] = ring[c] >= 0 && ring[c] <= seed_depth_for(stages);
-    d.received[c] = ring[c] > 0;
     if (ring[c] > 0) received[d.owner_of_cell(c)].push_back(c);
   }
-  d.beside_received = d.received;
+  d.beside_received.assign(n, 0);
   for (int c = 0; c < n; ++c)
-    for (const int nb : mesh.cell_neighbors[c])
-      if (nb >= 0 && d.received[nb]) d.beside_received[c] = 1;
+    if (ring[c] > 0) {
+      d.beside_received[c] = 1;
+      for (const int nb : mesh.cell_neighbors[c])
+        if (nb >= 0) d.beside_received[nb] = 1;
+    }
   // what this rank sends another: its cells within halo_depth rings of that rank's, found from
   // the other's cells in this region by paths inside it (a path of at most halo_depth rings to an
   // owned cell lies within halo_depth of that cell); a rank with no cell here gets none

@@ -19,8 +19,9 @@ struct Decomposition {
   std::vector<unsigned char> owned;     // per cell: 1 where this rank owns it
   std::vector<unsigned char> region;    // per cell: owned or within halo_depth rings of one
   std::vector<unsigned char> seedable;  // per cell: within seed_depth rings (material there may seed the active set)
-  std::vector<unsigned char> received;  // per cell: 1 where another rank sends it (a ghost)
-  std::vector<unsigned char> beside_received;  // per cell: received, or a neighbour is (its reconstruction reads one)
+  // per cell: a ghost (received from its owner: in the region, not owned), or beside one (its
+  // reconstruction reads a received state)
+  std::vector<unsigned char> beside_received;
   // per other rank that this one exchanges with: this rank's owned cells in its region (sent)
   // and its owned cells in this region (received), ascending
   struct Peer {

@@ -61,8 +61,7 @@ TEST(Decomposition, RanksOwnWholeBlocksAndExchangeWhatTheOthersNeed) {
         for (int c : peer.recv) received[c] = 1;
       for (int c = 0; c < m.n_cells; ++c) {
         if (d[r].region[c] && !d[r].owned[c]) EXPECT_TRUE(received[c]) << "ghost " << c << " of rank " << r;
-        // the per-cell marks the halo's overlap reads: the received cells, and those beside one
-        EXPECT_EQ(d[r].received[c], received[c]) << "cell " << c << " of rank " << r;
+        // the per-cell mark the halo's overlap reads: the received cells, and those beside one
         bool beside = received[c];
         for (const int nb : m.cell_neighbors[c]) beside = beside || (nb >= 0 && received[nb]);
         EXPECT_EQ(d[r].beside_received[c], beside) << "cell " << c << " of rank " << r;
