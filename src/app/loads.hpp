@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "app/run_parts.hpp"
 #include "solver/solver.hpp"
 
 namespace granfv {
@@ -40,9 +41,10 @@ class ObstacleLoads {
     double peak_horizontal = 0.0, peak_horizontal_time = 0.0, peak_downslope = 0.0, peak_downslope_time = 0.0;
   };
 
-  ObstacleLoads(Solver<Model>& s, const ChuteProfile& chute) : s_(s) {
+  // the obstacles of the states' (whole) mesh; attach() gives a solver their cells to budget
+  ObstacleLoads(const CellStates<Model>& s, const ChuteProfile& chute) : s_(s) {
     const Mesh& m = s.mesh();
-    std::vector<int> budget;
+    std::vector<int>& budget = cells_;
     std::vector<std::vector<int>> cells_of(m.region_names.size());  // one pass over the cells
     for (int c = 0; c < m.n_cells; ++c)
       if (m.cell_region[c] >= 0) cells_of[m.cell_region[c]].push_back(c);
@@ -84,8 +86,24 @@ class ObstacleLoads {
       const auto d = chute.downslope(m.centroid_x[budget[k]]);
       downslope_[k] = {d[0], d[2]};
     }
-    s_.set_budget_cells(std::move(budget));
   }
+
+  // The solver whose budgets the terms come from: the budgeted cells it owns (owned_local: per
+  // whole-mesh cell its index in the solver where this rank owns it, else -1; null: the solver
+  // is on the whole mesh and owns every cell)
+  void attach(Solver<Model>& solver, const std::vector<int>* owned_local) {
+    solver_ = &solver;
+    std::vector<int> local;
+    at_.assign(cells_.size(), -1);
+    for (std::size_t k = 0; k < cells_.size(); ++k) {
+      const int l = owned_local ? (*owned_local)[cells_[k]] : cells_[k];
+      if (l >= 0) at_[k] = static_cast<int>(local.size()), local.push_back(l);
+    }
+    solver.set_budget_cells(std::move(local));
+  }
+  // the budgeted cells, in the whole mesh's numbers; whether this rank owns cell k of them
+  const std::vector<int>& cells() const { return cells_; }
+  bool owns(std::size_t k) const { return at_[k] >= 0; }
 
   bool empty() const { return obstacles_.empty(); }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
@@ -98,8 +116,8 @@ class ObstacleLoads {
   // After an accepted step of this length, ending at `time`: each budgeted cell's terms, then
   // their sums per obstacle in the cells' order.
   void record(double step_length, double time) {
-    terms_.resize(term_width * s_.budget_cells().size());
-    for (std::size_t k = 0; k < s_.budget_cells().size(); ++k) cell_terms(k, step_length, &terms_[term_width * k]);
+    terms_.resize(term_width * cells_.size());
+    for (std::size_t k = 0; k < cells_.size(); ++k) cell_terms(k, step_length, &terms_[term_width * k]);
     exit_terms_.clear();
     for (const Obstacle& ob : obstacles_)
       for (const auto& [k, i] : ob.crest_exits) exit_terms_.push_back(exit_term(k, i));
@@ -111,8 +129,8 @@ class ObstacleLoads {
   // it, the root sums: sum_terms).
   static constexpr int term_width = 4;
   void cell_terms(std::size_t k, double step_length, double* out) const {
-    const auto& b = s_.budget()[k];
-    const int c = s_.budget_cells()[k];
+    const auto& b = solver_->budget()[at_[k]];
+    const int c = cells_[k];
     const Model& model = s_.model();
     const double rho = model.force_density();
     constexpr int mx = Model::momentum_x, my = Model::momentum_y;
@@ -126,7 +144,7 @@ class ObstacleLoads {
     out[3] = shear_x;
   }
   // the depth that left budgeted cell k's crest through its local edge i this step
-  double exit_term(std::size_t k, int i) const { return s_.model().depth(s_.budget()[k].edge_in[i]); }
+  double exit_term(std::size_t k, int i) const { return s_.model().depth(solver_->budget()[at_[k]].edge_in[i]); }
   // The terms of every budgeted cell (term_width each) and crest exit, to sum.
   std::vector<double>& terms() { return terms_; }
   std::vector<double>& exit_terms() { return exit_terms_; }
@@ -209,7 +227,7 @@ class ObstacleLoads {
     std::vector<int> seen(n, -1);  // the obstacle whose flood fill reached the cell
     for (std::size_t o = 0; o < obstacles_.size(); ++o) {
       Obstacle& ob = obstacles_[o];
-      std::vector<int> stack(s_.budget_cells().begin() + ob.first, s_.budget_cells().begin() + ob.first + ob.count);
+      std::vector<int> stack(cells_.begin() + ob.first, cells_.begin() + ob.first + ob.count);
       ob.held = ob.passed = 0.0;
       while (!stack.empty()) {
         const int c = stack.back();
@@ -241,7 +259,10 @@ class ObstacleLoads {
   }
 
  private:
-  Solver<Model>& s_;
+  const CellStates<Model>& s_;
+  Solver<Model>* solver_ = nullptr;
+  std::vector<int> cells_;  // the budgeted cells, obstacle by obstacle
+  std::vector<int> at_;     // per budgeted cell: its place in the solver's budget list (-1: another rank's)
   std::vector<Obstacle> obstacles_;
   std::vector<double> terms_, exit_terms_;  // record()'s, per budgeted cell and per crest exit
   std::vector<std::array<double, 2>> downslope_;  // per budget cell: e_downslope's (X, Z)

@@ -16,8 +16,63 @@
 namespace granfv {
 namespace run_detail {
 
+// The run's cells by their numbers in the whole mesh, for what reads them there (the recorder,
+// the loads, the totals): the solver's cells, or in a distributed run (docs/distributed.md) the
+// owned cells from this rank's solver, which holds its region in local numbers, and every other
+// cell from the root's copy of the owners' (filled by the run's gather: set_copy).
 template <class Model>
-double total_mass(const Solver<Model>& s) {
+class CellStates {
+ public:
+  static constexpr int NC = Model::n_cons, NP = Model::n_prim;
+  CellStates(const Mesh& mesh, const ChuteProfile& chute) : mesh_(mesh), chute_(chute) {}
+  // owned_local: per whole-mesh cell its index in s where this rank owns it, else -1 (null: s is
+  // on the whole mesh)
+  void attach(const Solver<Model>& s, const std::vector<int>* owned_local) {
+    solver_ = &s;
+    owned_local_ = owned_local;
+  }
+  const Mesh& mesh() const { return mesh_; }
+  int n_cells() const { return mesh_.n_cells; }
+  const Model& model() const { return solver_->model(); }
+  const Solver<Model>& solver() const { return *solver_; }
+  // cell c's index in the solver, -1 where another rank owns it
+  int local(int c) const { return owned_local_ ? (*owned_local_)[c] : c; }
+  void primitive(int c, double* P) const {
+    if (const int l = local(c); l >= 0) return solver_->primitive(l, P);
+    std::copy_n(&copy_P_[static_cast<std::size_t>(c) * NP], NP, P);
+  }
+  double depth(int c) const {
+    if (const int l = local(c); l >= 0) return solver_->depth(l);
+    double U[NC];
+    for (int v = 0; v < NC; ++v) U[v] = copy_U_[static_cast<std::size_t>(v) * mesh_.n_cells + c];
+    return solver_->model().depth(U);
+  }
+  SlopeGeometry slope(int c) const {
+    const int l = local(c);
+    return l >= 0 ? solver_->slope(l) : chute_.local(mesh_.centroid_x[c]);
+  }
+  // the whole mesh's conserved states, cons(v)[c] (distributed: the root's copy)
+  const double* cons(int v) const {
+    return owned_local_ ? copy_U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells : solver_->cons(v);
+  }
+  // the root's copy of cell c: its state and primitives
+  void set_copy(int c, const double* U, const double* P) {
+    const std::size_t n = mesh_.n_cells;
+    if (copy_U_.empty()) copy_U_.resize(NC * n), copy_P_.resize(NP * n);
+    for (int v = 0; v < NC; ++v) copy_U_[v * n + c] = U[v];
+    std::copy_n(P, NP, &copy_P_[c * NP]);
+  }
+
+ private:
+  const Mesh& mesh_;
+  const ChuteProfile& chute_;
+  const Solver<Model>* solver_ = nullptr;
+  const std::vector<int>* owned_local_ = nullptr;
+  std::vector<double> copy_U_, copy_P_;
+};
+
+template <class Model>
+double total_mass(const CellStates<Model>& s) {
   const double* h = s.cons(0);
   double m = 0;
   for (int c = 0; c < s.n_cells(); ++c) m += h[c] * s.mesh().area[c];
@@ -50,7 +105,7 @@ class FieldRecorder {
   static constexpr const char* map_names[n_maps] = {"momentum_flux_max", "dynamic_pressure_max", "impact_pressure_max",
                                                     "arrival_time"};
 
-  FieldRecorder(const Solver<Model>& s, const ChuteProfile& chute, const Scene& scene)
+  FieldRecorder(const CellStates<Model>& s, const ChuteProfile& chute, const Scene& scene)
       : s_(s), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0),
         maps_(static_cast<std::size_t>(n_maps) * s.n_cells(), 0.0) {
     std::fill(maps_.begin() + 3 * static_cast<std::size_t>(s.n_cells()), maps_.end(), -1.0);  // not reached
@@ -63,8 +118,11 @@ class FieldRecorder {
     }
   }
 
-  void track(double time) {
-    for (int c = 0; c < s_.n_cells(); ++c) {
+  // every cell's peaks (cells: only these, a distributed rank's own)
+  void track(double time, const std::vector<int>* cells = nullptr) {
+    const int count = cells ? static_cast<int>(cells->size()) : s_.n_cells();
+    for (int k = 0; k < count; ++k) {
+      const int c = cells ? (*cells)[k] : k;
       double P[Model::n_prim];
       s_.primitive(c, P);
       track(c, P, time);
@@ -167,7 +225,7 @@ class FieldRecorder {
   }
 
  private:
-  const Solver<Model>& s_;
+  const CellStates<Model>& s_;
   const Scene& scene_;
   std::vector<double> h_max_, speed_max_;
   std::vector<double> maps_;  // n_maps arrays of n_cells

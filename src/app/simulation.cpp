@@ -34,26 +34,16 @@ template <class Model>
 class Run {
  public:
   Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model, std::vector<BoundaryCondition> bcs)
-      : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), solver_(mesh, chute_, model, sc.numerics, std::move(bcs)),
-        loads_(solver_, chute_), recorder_(solver_, chute_, sc), vtu_(mesh, chute_, sc.physical_frame), schedule_(output_schedule(sc)),
-        hash_(scene_hash(sc, mesh)) {}
+      : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), model_(model), conditions_(std::move(bcs)),
+        states_(mesh, chute_), loads_(states_, chute_), recorder_(states_, chute_, sc), vtu_(mesh, chute_, sc.physical_frame),
+        schedule_(output_schedule(sc)), hash_(scene_hash(sc, mesh)) {}
 
   RunSummary execute() {
     const auto wall_start = std::chrono::steady_clock::now();
     if (Ranks::size() > 1 && sc_.numerics.time_levels > 1)
       throw InputError(sc_.file, "numerics.time_levels",
                        "local time steps run on one rank (expected 1 for a run on " + std::to_string(Ranks::size()) + " ranks)");
-    if (sc_.gate) set_gate();
-    set_initial_state(solver_, sc_.initial);
-    const double mass0 = total_mass(solver_);
-    if (!(mass0 > 0.0))
-      throw InputError(sc_.file, "[initial]", "the initial state puts no material on the mesh " + sc_.mesh_file +
-                                                 " (is the release outside the chute?)");
-    locate_probes();
-    if (!loads_.empty() && !(solver_.model().force_density() > 0.0))
-      throw InputError(sc_.file, "[model] bulk_density",
-                       "missing: the mesh " + sc_.mesh_file + " has obstacles (" + loads_.names() +
-                           ") whose loads in newtons need the flow's bulk density (expected kg/m^3, e.g. 639 for Vestolen)");
+    if (sc_.gate) find_gate();
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
     base_ = (std::filesystem::path(dir_) / sc_.name).string();
     Checkpoint restart;
@@ -62,6 +52,22 @@ class Run {
       restart = read_checkpoint(opt_.restart);
       check_restart(restart);
     }
+    // the solver: on the whole mesh, or distributed on this rank's region (docs/distributed.md).
+    // Repartitioning, the blocks are weighed by the material in them at the start, and later
+    // partitions follow the flow; static, by their cells (the whole run's best guess: the
+    // starting material's weights leave one rank the chute the flow runs onto)
+    if (!dist_) build_solver(mesh_, std::move(conditions_));
+    else partition(opt_.repartition_imbalance > 0.0 ? material_weights(resumed ? &restart.state : nullptr) : std::vector<int>{});
+    set_initial_state(*solver_, sc_.initial);
+    const double mass0 = initial_mass();
+    if (!(mass0 > 0.0))
+      throw InputError(sc_.file, "[initial]", "the initial state puts no material on the mesh " + sc_.mesh_file +
+                                                 " (is the release outside the chute?)");
+    locate_probes();
+    if (!loads_.empty() && !(model_.force_density() > 0.0))
+      throw InputError(sc_.file, "[model] bulk_density",
+                       "missing: the mesh " + sc_.mesh_file + " has obstacles (" + loads_.names() +
+                           ") whose loads in newtons need the flow's bulk density (expected kg/m^3, e.g. 639 for Vestolen)");
     check_output_targets();
     if (Ranks::max(stop_requested()) != 0) throw Interrupted("interrupted before the run started; nothing written");
     // all input valid: now, and only now, write (the root alone, in a distributed run)
@@ -71,34 +77,31 @@ class Run {
     sum_.diagnostics = base_ + "_diagnostics.csv";
     std::size_t next = 0;
     if (resumed) {
-      std::copy(restart.state.begin(), restart.state.end(), solver_.mutable_cons(0));
-      solver_.time = restart.time;
-      solver_.steps = restart.steps;
-      solver_.cell_steps = restart.cell_steps;
-      solver_.boundary_outflow = restart.boundary_outflow;
+      fill_from(restart.state);
+      solver_->time = restart.time;
+      solver_->steps = restart.steps;
+      solver_->cell_steps = restart.cell_steps;
+      solver_->boundary_outflow = restart.boundary_outflow;
       recorder_.restore(restart.h_max, restart.speed_max, restart.maps);
       if (pvd_) pvd_->restore(restart.pvd);
       sum_.outputs_written = static_cast<int>(restart.outputs_written);
       // the first output time after the checkpoint's (the schedule may extend past the old end)
       while (next < schedule_.size() && schedule_[next] <= restart.time + 1e-12 * std::max(1.0, sc_.end_time)) ++next;
     }
-    // a distributed run (docs/distributed.md): this rank's part of the mesh. Repartitioning, the
-    // blocks weighed by the material in them (every rank holds the whole starting state), later
-    // partitions follow the flow; static, by their cells (the whole run's best guess: the
-    // starting material's weights leave one rank the chute the flow runs onto)
-    if (dist_) partition(opt_.repartition_imbalance > 0.0 ? material_weights() : std::vector<int>{});
+    start_cell_steps_ = solver_->cell_steps, start_steps_ = solver_->steps;
     if (!resumed) {
-      full_stats();
+      gather();
+      if (!dist_ || root_) full_stats();
       gather_probes();
       on_root([&] { write_diagnostics(0.0); });
-      recorder_.track(0.0);
+      recorder_.track(0.0, dist_ ? &decomposition_.owned_cells : nullptr);
       write_output();
       next = 1;
     }
     Progress progress(opt_.quiet || !root_, sc_.end_time);
-    progress.start(solver_.time, solver_.steps);
-    const long steps_at_start = solver_.steps;
-    const long active_at_start = solver_.active_cell_steps;
+    progress.start(solver_->time, solver_->steps);
+    const long steps_at_start = solver_->steps;
+    const long active_at_start = solver_->active_cell_steps;
     std::string failure;
     try {
       while (next < schedule_.size()) {
@@ -108,23 +111,22 @@ class Run {
         if (dist_) stop = step_stop_ >= 0 ? step_stop_ > 0 : Ranks::max(static_cast<int>(stop)) != 0;
         step_stop_ = -1;
         if (stop ||
-            (opt_.stop_after_steps >= 0 && solver_.steps - steps_at_start >= opt_.stop_after_steps)) {
+            (opt_.stop_after_steps >= 0 && solver_->steps - steps_at_start >= opt_.stop_after_steps)) {
           sum_.interrupted = true;
           gather();
           on_root([&] { vtu_.write(base_ + "_interrupted.vtu", recorder_.fields()); });
           write_checkpoint_file(next);
           break;
         }
-        if (solver_.steps >= sc_.max_steps)
-          throw RunFailure("reached max_steps = " + std::to_string(sc_.max_steps) + " at t = " + std::to_string(solver_.time) + " s");
-        if (untrimmed_) trim();
+        if (solver_->steps >= sc_.max_steps)
+          throw RunFailure("reached max_steps = " + std::to_string(sc_.max_steps) + " at t = " + std::to_string(solver_->time) + " s");
         gathered_ = false;
-        const double dt = solver_.step(schedule_[next] - solver_.time);
+        const double dt = solver_->step(schedule_[next] - solver_->time);
         auto t0 = std::chrono::steady_clock::now();
         check_step(dt, schedule_[next]);
         auto t1 = std::chrono::steady_clock::now();
-        if (schedule_[next] - solver_.time <= 1e-12 * std::max(1.0, sc_.end_time)) {
-          solver_.time = schedule_[next];
+        if (schedule_[next] - solver_->time <= 1e-12 * std::max(1.0, sc_.end_time)) {
+          solver_->time = schedule_[next];
           write_output();
           ++next;
           if (sc_.checkpoint_interval > 0 && (sum_.outputs_written % sc_.checkpoint_interval == 0 || next == schedule_.size()))
@@ -138,12 +140,14 @@ class Run {
         sum_.output_seconds += std::chrono::duration<double>(t2 - t1).count();
         // after the step's outputs and loads (which read the budgets of the old owners' cells)
         if (dist_ && opt_.repartition_imbalance > 0.0 && imbalance_ > opt_.repartition_imbalance &&
-            solver_.steps - last_repartition_ >= opt_.repartition_steps) {
+            solver_->steps - last_repartition_ >= opt_.repartition_steps) {
           const auto r0 = std::chrono::steady_clock::now();
-          repartition();
+          repartition(flow_weights());
+          last_repartition_ = solver_->steps;
+          ++sum_.repartitions;
           sum_.repartition_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
         }
-        progress.update(solver_.time, solver_.steps, next == schedule_.size());
+        progress.update(solver_->time, solver_->steps, next == schedule_.size());
       }
     } catch (const RunFailure& e) {
       failure = e.what();
@@ -177,20 +181,20 @@ class Run {
     progress.finish();
     gather();
     if (!sum_.interrupted) on_root([&] { write_run_end(); });
-    sum_.steps = solver_.steps;
-    sum_.cell_steps = solver_.steps - steps_at_start > 0 ? (solver_.steps - steps_at_start) * mesh_.n_cells : 0;
-    sum_.active_cell_steps = solver_.active_cell_steps - active_at_start;
-    sum_.local_retakes = solver_.local_retakes;
-    sum_.solver_seconds = solver_.times.total();
+    sum_.steps = solver_->steps;
+    sum_.cell_steps = solver_->steps - steps_at_start > 0 ? (solver_->steps - steps_at_start) * mesh_.n_cells : 0;
+    sum_.active_cell_steps = solver_->active_cell_steps - active_at_start;
+    sum_.local_retakes = solver_->local_retakes;
+    sum_.solver_seconds = solver_->times.total();
     if (dist_) {
       sum_.load_imbalance = busiest_active_steps_ * Ranks::size() / std::max(1.0, owned_active_steps_);
       // every rank's computed cells (ghosts counted where two compute them); the slowest's time
       sum_.active_cell_steps = Ranks::sum(sum_.active_cell_steps);
       sum_.solver_seconds = Ranks::max(sum_.solver_seconds);
     }
-    sum_.phases = solver_.times;
-    sum_.mass_final = total_mass(solver_);
-    sum_.mass_outflow = solver_.boundary_outflow;
+    sum_.phases = solver_->times;
+    sum_.mass_final = !dist_ || root_ ? total_mass(states_) : 0.0;  // (distributed: the root's, gathered)
+    sum_.mass_outflow = solver_->boundary_outflow;
     sum_.relative_mass_error = (sum_.mass_final + sum_.mass_outflow - sum_.mass_initial) / sum_.mass_initial;
     sum_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return sum_;
@@ -263,8 +267,8 @@ class Run {
     if (first < Ranks::size()) rethrow(Ranks::broadcast(std::to_string(kind) + what, static_cast<int>(first)));
   }
 
-  // Distributed: the root's copy of every cell's state and peaks from their owners (before it
-  // writes them); the other ranks send theirs. Serial: nothing.
+  // Distributed: the root's copy of every cell's state, primitives and peaks from their owners
+  // (before it writes them: CellStates); the other ranks send theirs. Serial: nothing.
   void gather() {
     if (!dist_ || gathered_) return;
     gathered_ = true;
@@ -272,47 +276,35 @@ class Run {
     if (!root_) pack_owned_cells(gather_send_);
     Ranks::gather(gather_send_, gathered_cells_);
     if (!root_) return;
-    for (int r = 1; r < Ranks::size(); ++r) unpack_cells(r);
-    untrimmed_ = true;
+    double record[cell_width];
+    for (const int c : decomposition_.owned_cells) {
+      pack_cell(*solver_, region_->owned_local[c], c, record);
+      states_.set_copy(c, record, record + Model::n_cons);
+    }
+    for (int r = 1; r < Ranks::size(); ++r) {
+      const double* in = gathered_cells_.begin(r);
+      for (const int c : owned_by_[r]) {
+        states_.set_copy(c, in, in + Model::n_cons);
+        recorder_.set_peaks(c, in + Model::n_cons + Model::n_prim);
+        in += cell_width;
+      }
+    }
   }
-  // This rank's owned cells' states and peaks, cell by cell; rank r's into the solver and the
-  // recorder from gathered_cells_ (gather, repartition).
-  static constexpr int cell_width = Model::n_cons + FieldRecorder<Model>::n_peaks;
+  // This rank's owned cells, cell by cell (gather, repartition): the state, the primitives, the peaks.
+  static constexpr int cell_width = Model::n_cons + Model::n_prim + FieldRecorder<Model>::n_peaks;
   void pack_owned_cells(std::vector<double>& out) const {
     out.resize(decomposition_.owned_cells.size() * cell_width);
     double* at = out.data();
     for (const int c : decomposition_.owned_cells) {
-      pack_cell(c, at);
+      pack_cell(*solver_, region_->owned_local[c], c, at);
       at += cell_width;
     }
   }
-  void unpack_cells(int r) {
-    const double* in = gathered_cells_.begin(r);
-    for (const int c : owned_by_[r]) {
-      unpack_cell(c, in);
-      in += cell_width;
-    }
-  }
-  // one cell's record of cell_width: its state, its peaks
-  void pack_cell(int c, double* at) const {
-    for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_.cons(v)[c];
-    recorder_.peaks(c, at + Model::n_cons);
-  }
-  void unpack_cell(int c, const double* in) {
-    for (int v = 0; v < Model::n_cons; ++v) solver_.mutable_cons(v)[c] = in[v];
-    recorder_.set_peaks(c, in + Model::n_cons);
-  }
-
-  // Distributed: the cells out of this rank's region emptied (never read for an owned cell; so
-  // they hold no material for the active set to look at).
-  void trim() {
-    untrimmed_ = false;
-    if (!dist_) return;
-    for (int v = 0; v < Model::n_cons; ++v) {
-      double* U = solver_.mutable_cons(v);
-      for (int c = 0; c < mesh_.n_cells; ++c)
-        if (!decomposition_.region[c]) U[c] = 0.0;
-    }
+  // cell c's record of cell_width, from its index l in solver s
+  void pack_cell(const Solver<Model>& s, int l, int c, double* at) const {
+    for (int v = 0; v < Model::n_cons; ++v) at[v] = s.cons(v)[l];
+    s.primitive(l, at + Model::n_cons);
+    recorder_.peaks(c, at + Model::n_cons + Model::n_prim);
   }
 
   // A checkpoint must be this scene's, hold finite values, lie before the end and list outputs
@@ -358,23 +350,59 @@ class Run {
     }
   }
 
-  // [gate]: the interior edges whose two nodes lie on x = gate_x
-  void set_gate() {
+  // [gate]: the interior edges whose two nodes lie on x = gate_x (in the whole mesh's numbers)
+  void find_gate() {
     const double tolerance = 1e-9 * std::max(1.0, std::abs(sc_.gate_x));
-    std::vector<int> edges;
     for (int e = 0; e < mesh_.n_edges; ++e) {
       const auto [a, b] = mesh_.edge_nodes[e];
       if (!mesh_.is_boundary(e) && std::abs(mesh_.node_x[a] - sc_.gate_x) <= tolerance &&
           std::abs(mesh_.node_x[b] - sc_.gate_x) <= tolerance)
-        edges.push_back(e);
+        gate_edges_.push_back(e);
     }
-    if (edges.empty()) {
+    if (gate_edges_.empty()) {
       std::ostringstream s;
       s << "no interior edge of the mesh " << sc_.mesh_file << " lies on x = " << sc_.gate_x
         << " (expected the x of a line of mesh nodes across the flow, e.g. 0 for geo/flume_strip.geo)";
       throw InputError(sc_.file, "[gate] x", s.str());
     }
-    solver_.set_gate(std::move(edges), sc_.gate_opening_time);
+  }
+
+  // The solver on `mesh` (the whole mesh, or a rank's region: partition), and what reads it: the
+  // cells' states, the loads' budgets, the gate's edges (those inside the region).
+  void build_solver(const Mesh& mesh, std::vector<BoundaryCondition> conditions) {
+    solver_ = std::make_unique<Solver<Model>>(mesh, chute_, model_, sc_.numerics, std::move(conditions));
+    const std::vector<int>* owned_local = dist_ ? &region_->owned_local : nullptr;
+    states_.attach(*solver_, owned_local);
+    loads_.attach(*solver_, owned_local);
+    if (gate_edges_.empty()) return;
+    std::vector<int> edges = gate_edges_;
+    if (dist_) {
+      std::vector<int> local(mesh_.n_edges, -1);
+      for (int e = 0; e < mesh.n_edges; ++e)
+        if (!mesh.is_boundary(e)) local[region_->part.edge[e]] = e;
+      edges.clear();
+      for (const int e : gate_edges_)
+        if (local[e] >= 0) edges.push_back(local[e]);
+    }
+    solver_->set_gate(std::move(edges), sc_.gate_opening_time);
+  }
+
+  // The initial state's mass (distributed: the root's sum over its gathered copy, every rank's)
+  double initial_mass() {
+    if (!dist_) return total_mass(states_);
+    gather();
+    std::vector<double> mass{root_ ? total_mass(states_) : INFINITY};
+    Ranks::min(mass);
+    return mass[0];
+  }
+  // The solver's cells from a whole-mesh state (components arrays of the whole mesh's cells)
+  void fill_from(const std::vector<double>& state) {
+    const int n = mesh_.n_cells, nl = solver_->n_cells();
+    for (int v = 0; v < Model::n_cons; ++v) {
+      double* U = solver_->mutable_cons(v);
+      for (int l = 0; l < nl; ++l) U[l] = state[static_cast<std::size_t>(v) * n + (dist_ ? region_->part.cell[l] : l)];
+    }
+    gathered_ = false;
   }
 
   void locate_probes() {
@@ -414,37 +442,47 @@ class Run {
   // After a step: the time-step collapse and speed checks, the running peaks and the step's
   // diagnostics, in one pass over the cells that can hold material (the active set).
   void check_step(double dt, double target) {
-    if (dt < sc_.min_time_step && target - (solver_.time - dt) > sc_.min_time_step) {
-      solver_.restore_previous();
+    if (dt < sc_.min_time_step && target - (solver_->time - dt) > sc_.min_time_step) {
+      solver_->restore_previous();
       std::ostringstream s;
-      s << "step " << solver_.steps + 1 << " at t = " << solver_.time << " s: time step " << dt
+      s << "step " << solver_->steps + 1 << " at t = " << solver_->time << " s: time step " << dt
         << " s fell below min_time_step = " << sc_.min_time_step << " s (time-step collapse)";
       throw RunFailure(s.str());
     }
     // over the solver's blocks that may hold material (frozen films too, which the step left
     // out), block by block, summed in block order: the same bits for any thread count
-    // (distributed: this rank's own blocks, whole blocks, so that each block's sums are the
-    // serial run's; then the blocks' sums in block order on the root)
-    const std::vector<int>* material = &solver_.material_blocks();
+    // (distributed: the whole mesh's blocks of this rank's that hold such cells, whole blocks,
+    // so that each block's sums are the serial run's; then the blocks' sums in block order on
+    // the root)
+    constexpr int block_cells = Solver<Model>::block_cells;
+    const std::vector<int>* material = &solver_->material_blocks();
     if (dist_) {
       owned_blocks_.clear();
+      const std::vector<int>& global = region_->part.cell;
+      const int nl = solver_->n_cells();
       for (const int b : *material)
-        if (decomposition_.block_owner[b] == Ranks::rank()) owned_blocks_.push_back(b);
+        for (int l = b * block_cells; l < std::min(nl, (b + 1) * block_cells); ++l) {
+          const int g = global[l] / block_cells;
+          if (decomposition_.block_owner[g] == Ranks::rank() && (owned_blocks_.empty() || owned_blocks_.back() < g))
+            owned_blocks_.push_back(g);
+        }
       material = &owned_blocks_;
     }
     const std::vector<int>& blocks = *material;
     const int nb = static_cast<int>(blocks.size()), n = mesh_.n_cells;
-    constexpr int block_cells = Solver<Model>::block_cells;
+    const int* local = dist_ ? region_->owned_local.data() : nullptr;
+    const double *mass = solver_->cons(0), *solid = solver_->cons(solid_component);
     block_stats_.assign(nb, Stats{});
     int first_too_fast = n;
 #pragma omp parallel for schedule(static) reduction(min : first_too_fast)
     for (int k = 0; k < nb; ++k) {
       Stats st;
       for (int c = blocks[k] * block_cells; c < std::min(n, (blocks[k] + 1) * block_cells); ++c) {
+        const int l = local ? local[c] : c;
         double P[Model::n_prim];
-        solver_.primitive(c, P);
+        solver_->primitive(l, P);
         const double speed = speed_of(P);
-        add(st, c, P, speed);
+        add(st, c, mass[l], solid[l], P, speed);
         if (speed > sc_.numerics.max_speed) first_too_fast = std::min(first_too_fast, c);
       }
       block_stats_[k] = st;
@@ -452,11 +490,11 @@ class Run {
     if (dist_) first_too_fast = agree_on_step(dt, first_too_fast);
     if (first_too_fast < n) {
       const int c = first_too_fast;
-      double P[Model::n_prim];
-      solver_.primitive(c, P);
-      solver_.restore_previous();
+      double P[Model::n_prim] = {};
+      if (states_.local(c) >= 0) solver_->primitive(states_.local(c), P);  // (distributed: the owner's message is sent)
+      solver_->restore_previous();
       std::ostringstream s;
-      s << "step " << solver_.steps + 1 << " at t = " << solver_.time << " s: cell " << c << " at (x, y) = ("
+      s << "step " << solver_->steps + 1 << " at t = " << solver_->time << " s: cell " << c << " at (x, y) = ("
         << mesh_.centroid_x[c] << ", " << mesh_.centroid_y[c] << ") reached the speed " << speed_of(P) << " m/s (h = " << P[0]
         << " m) above numerics.max_speed = " << sc_.numerics.max_speed << " m/s; state restored to the last good step";
       throw RunFailure(dist_ ? Ranks::broadcast(s.str(), decomposition_.owner_of_cell(c)) : s.str());
@@ -471,15 +509,18 @@ class Run {
       step_stats_.front = std::max(step_stats_.front, st.front);
     }
     // the running peaks once the step has passed its checks: where the step changed the state
-    const std::vector<int>& cells = solver_.active_cell_list();
+    // (distributed: the owner tracks)
+    const std::vector<int>& cells = solver_->active_cell_list();
     const int na = static_cast<int>(cells.size());
-    const unsigned char* owned = dist_ ? decomposition_.owned.data() : nullptr;  // distributed: the owner tracks
+    const unsigned char* owned = dist_ ? region_->decomposition.owned.data() : nullptr;
+    const int* global = dist_ ? region_->part.cell.data() : nullptr;
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < na; ++k) {
-      if (owned && !owned[cells[k]]) continue;
+      const int l = cells[k];
+      if (owned && !owned[l]) continue;
       double P[Model::n_prim];
-      solver_.primitive(cells[k], P);
-      recorder_.track(cells[k], P, solver_.time);
+      solver_->primitive(l, P);
+      recorder_.track(global ? global[l] : l, P, solver_->time);
     }
   }
 
@@ -490,11 +531,12 @@ class Run {
   // (pack_step_records), which the root then gathers without asking for it.
   int agree_on_step(double dt, int first_too_fast) {
     const int ranks = Ranks::size(), me = Ranks::rank();
-    const std::vector<int>& active = solver_.active_cell_list();
+    const std::vector<int>& active = solver_->active_cell_list();
     const int na = static_cast<int>(active.size());
     long owned_active = 0;
+    const unsigned char* owned = region_->decomposition.owned.data();
 #pragma omp parallel for schedule(static) reduction(+ : owned_active)
-    for (int k = 0; k < na; ++k) owned_active += decomposition_.owned[active[k]];
+    for (int k = 0; k < na; ++k) owned_active += owned[active[k]];
     pack_step_records(dt);
     agreed_.assign(2 + 2 * static_cast<std::size_t>(ranks), INFINITY);
     agreed_[0] = stop_requested() ? -1.0 : 0.0;
@@ -560,15 +602,14 @@ class Run {
   // crest exits (pack_load_terms, gathered with the step's records), summed on the root in the
   // serial order (ObstacleLoads::sum_terms).
   void record_loads(double dt) {
-    if (!dist_) return loads_.record(dt, solver_.time);
-    if (root_) loads_.sum_terms(solver_.time);
+    if (!dist_) return loads_.record(dt, solver_->time);
+    if (root_) loads_.sum_terms(solver_->time);
   }
   // records of 1 + W: the cell's position, its terms; -1 - exit, its depth
   void pack_load_terms(double dt, std::vector<double>& mine) const {
-    const std::vector<int>& cells = solver_.budget_cells();
     constexpr int W = ObstacleLoads<Model>::term_width;
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      if (!decomposition_.owned[cells[k]]) continue;
+    for (std::size_t k = 0; k < loads_.cells().size(); ++k) {
+      if (!loads_.owns(k)) continue;
       mine.push_back(static_cast<double>(k));
       mine.resize(mine.size() + W);
       loads_.cell_terms(k, dt, &mine[mine.size() - W]);
@@ -576,7 +617,7 @@ class Run {
     std::size_t n_exits = 0;  // the crest exits, obstacle by obstacle (ObstacleLoads::exit_terms' order)
     for (const auto& ob : loads_.obstacles())
       for (const auto& [k, i] : ob.crest_exits) {
-        if (decomposition_.owned[cells[k]]) {
+        if (loads_.owns(k)) {
           mine.push_back(-1.0 - static_cast<double>(n_exits));
           mine.push_back(loads_.exit_term(k, i));
           mine.resize(mine.size() + W - 1, 0.0);
@@ -587,7 +628,7 @@ class Run {
   void start_load_terms() {
     std::size_t n_exits = 0;
     for (const auto& ob : loads_.obstacles()) n_exits += ob.crest_exits.size();
-    loads_.terms().assign(ObstacleLoads<Model>::term_width * solver_.budget_cells().size(), 0.0);
+    loads_.terms().assign(ObstacleLoads<Model>::term_width * loads_.cells().size(), 0.0);
     loads_.exit_terms().assign(n_exits, 0.0);
   }
   void unpack_load_terms(const double* in, const double* end) {
@@ -601,89 +642,136 @@ class Run {
     }
   }
 
-  // Distributed: this rank's part of the mesh, the blocks weighted (empty: by their cells);
-  // a repartition's parts keep as many of the previous owners' blocks as they can.
-  void partition(const std::vector<int>& block_weights, const std::vector<int>& previous_owner = {}) {
-    decomposition_ = decompose(mesh_, Ranks::size(), Ranks::rank(), tableau_of(sc_.numerics.time_integrator).stages, block_weights,
-                               previous_owner);
+  // Distributed: this rank's part of the mesh, the blocks weighted (empty: by their cells), and
+  // its solver on its region alone (build_region)
+  void partition(const std::vector<int>& block_weights) {
+    decomposition_ = decompose(mesh_, Ranks::size(), Ranks::rank(), tableau_of(sc_.numerics.time_integrator).stages, block_weights);
+    build_region();
+  }
+  void build_region() {
     piece_vtu_.reset();  // its cells were the last partition's
-    exchange_ = Ranks::exchange(decomposition_);
-    solver_.set_decomposition(decomposition_, *exchange_);
-    owned_by_.assign(Ranks::size(), {});
-    for (int c = 0; c < mesh_.n_cells; ++c) owned_by_[decomposition_.owner_of_cell(c)].push_back(c);
+    region_ = std::make_unique<LocalRegion>(local_region(mesh_, decomposition_));
+    std::vector<BoundaryCondition> conditions = conditions_;
+    conditions.push_back(BoundaryCondition{});  // the cut edges: walls (no owned cell reads across them)
+    build_solver(region_->part.mesh, std::move(conditions));
+    exchange_ = Ranks::exchange(region_->decomposition);
+    solver_->set_decomposition(region_->decomposition, *exchange_);
+    owned_by_.assign(root_ ? Ranks::size() : 0, {});
+    if (root_)
+      for (int c = 0; c < mesh_.n_cells; ++c) owned_by_[decomposition_.owner_of_cell(c)].push_back(c);
   }
 
-  // The first partition's block weights: 1 + the block's cells with material (what the first
-  // step computes, but for the active set's rings around it), from the whole state.
-  std::vector<int> material_weights() const {
+  // The first partition's weights: 1 + per block its cells with material (what the first step
+  // computes, but for the active set's rings around it), of the starting state (the same on every
+  // rank, from the scene) or of a checkpoint's (state)
+  std::vector<int> material_weights(const std::vector<double>* state) const {
     constexpr int B = Solver<Model>::block_cells;
     const int n = mesh_.n_cells;
     std::vector<int> weights((n + B - 1) / B, 1);
-    const double* mass = solver_.cons(0);
-    for (int c = 0; c < n; ++c) weights[c / B] += mass[c] > 0.0;
+    for (int c = 0; c < n; ++c) weights[c / B] += (state ? (*state)[c] : initial_depth(mesh_, c, sc_.initial)) > 0.0;
+    return weights;
+  }
+  // A repartition's weights: 1 + per block the cells the last step computed (summed over the
+  // blocks' owners)
+  std::vector<int> flow_weights() const {
+    constexpr int B = Solver<Model>::block_cells;
+    std::vector<unsigned char> active(solver_->n_cells(), 0);
+    for (const int l : solver_->active_cell_list()) active[l] = 1;
+    std::vector<int> weights((mesh_.n_cells + B - 1) / B, 0);
+    for (const int c : decomposition_.owned_cells) weights[c / B] += active[region_->owned_local[c]];
+    Ranks::sum(weights);
+    for (int& w : weights) ++w;
     return weights;
   }
 
-  // Distributed: the blocks partitioned again by the cells the last step computed (a block's
-  // weight: 1 + its active cells), then each rank's new region filled from the old owners. The
-  // results do not depend on the partition: the same bits.
-  void repartition() {
-    constexpr int B = Solver<Model>::block_cells;
-    const int n = mesh_.n_cells;
-    std::vector<int> weights((n + B - 1) / B, 0);
-    for (const int c : solver_.active_cell_list())
-      if (decomposition_.owned[c]) ++weights[c / B];
-    Ranks::sum(weights);
-    for (int& w : weights) ++w;
-    const std::vector<int> old_owner = decomposition_.block_owner;
-    partition(weights, old_owner);
-    // the cells of the new region that another rank owned, with their peaks, from that rank (an
-    // owner's cells are current after a step): the requests by old owner, then the answers
-    const int ranks = Ranks::size(), me = Ranks::rank();
+  // Distributed: the blocks partitioned again by these weights (the parts keeping as many of
+  // their ranks' blocks as they can), then each rank's solver built on its new region and filled
+  // from the old owners (their cells are current after a step), with the peaks of the cells
+  // that change hands. The old solver goes before the new one is built: a rank holds one.
+  // The results do not depend on the partition: the same bits.
+  void repartition(const std::vector<int>& weights) {
+    const int ranks = Ranks::size(), me = Ranks::rank(), n = mesh_.n_cells;
+    Decomposition next = decompose(mesh_, ranks, me, tableau_of(sc_.numerics.time_integrator).stages, weights,
+                                   decomposition_.block_owner);
+    // the new region's cells: this rank's own, their states kept; the others asked of their old
+    // owners, and the answers
     std::vector<std::vector<double>> wanted(ranks), asked, answers(ranks), answered;
+    std::vector<int> own;
     for (int c = 0; c < n; ++c)
-      if (decomposition_.region[c] && old_owner[c / B] != me) wanted[old_owner[c / B]].push_back(c);
+      if (next.region[c]) {
+        const int q = decomposition_.owner_of_cell(c);
+        if (q == me) own.push_back(c);
+        else wanted[q].push_back(c);
+      }
+    std::vector<double> kept(own.size() * Model::n_cons);
+    for (std::size_t k = 0; k < own.size(); ++k)
+      for (int v = 0; v < Model::n_cons; ++v) kept[k * Model::n_cons + v] = solver_->cons(v)[region_->owned_local[own[k]]];
     Ranks::all_to_all(wanted, asked);
     for (int r = 0; r < ranks; ++r) {
       answers[r].resize(asked[r].size() * cell_width);
       double* at = answers[r].data();
       for (const double cell : asked[r]) {
-        pack_cell(static_cast<int>(cell), at);
+        const int c = static_cast<int>(cell);
+        pack_cell(*solver_, region_->owned_local[c], c, at);
         at += cell_width;
       }
     }
     Ranks::all_to_all(answers, answered);
+    asked.clear(), answers.clear();
+    // the counters go on
+    Solver<Model>& old = *solver_;
+    const double time = old.time, boundary_outflow = old.boundary_outflow, fraction_source = old.fraction_source;
+    const double last_dt = old.last_dt, last_outflow = old.last_outflow, last_source = old.last_source;
+    const long steps = old.steps, cell_steps = old.cell_steps, active_cell_steps = old.active_cell_steps,
+               local_retakes = old.local_retakes;
+    const PhaseTimes times = old.times;
+    solver_.reset();
+    exchange_.reset();
+    region_.reset();
+    decomposition_ = std::move(next);
+    build_region();
+    Solver<Model>& now = *solver_;
+    now.time = time, now.steps = steps, now.cell_steps = cell_steps;
+    now.boundary_outflow = boundary_outflow, now.fraction_source = fraction_source;
+    now.last_dt = last_dt, now.last_outflow = last_outflow, now.last_source = last_source;
+    now.active_cell_steps = active_cell_steps, now.local_retakes = local_retakes;
+    now.times = times;
+    std::vector<int> local(n, -1);
+    for (int l = 0; l < now.n_cells(); ++l) local[region_->part.cell[l]] = l;
+    for (std::size_t k = 0; k < own.size(); ++k)
+      for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[local[own[k]]] = kept[k * Model::n_cons + v];
     for (int q = 0; q < ranks; ++q) {
       const double* in = answered[q].data();
       for (const double cell : wanted[q]) {
-        unpack_cell(static_cast<int>(cell), in);
+        const int c = static_cast<int>(cell);
+        for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[local[c]] = in[v];
+        recorder_.set_peaks(c, in + Model::n_cons + Model::n_prim);
         in += cell_width;
       }
     }
-    gathered_ = false;
-    untrimmed_ = true;  // the old region's ghosts that the new one left out
-    last_repartition_ = solver_.steps;
-    ++sum_.repartitions;
   }
-
   struct Stats {
     double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
   };
   std::vector<Stats> block_stats_;
-  void add(Stats& st, int c, const double* P, double speed) const {
+  // cell c (whole mesh) with its first conserved quantity, its transported one (or the first) and primitives
+  void add(Stats& st, int c, double mass, double solid, const double* P, double speed) const {
     const double a = mesh_.area[c];
-    st.mass += solver_.cons(0)[c] * a;
-    st.solid += solver_.cons(Model::fraction_component >= 0 ? Model::fraction_component : 0)[c] * a;
-    st.ke += 0.5 * solver_.model().mass_of_prim(P) * speed * speed * a;
+    st.mass += mass * a;
+    st.solid += solid * a;
+    st.ke += 0.5 * model_.mass_of_prim(P) * speed * speed * a;
     if (P[0] > 0) st.vmax = std::max(st.vmax, speed);
     if (P[0] > sc_.front_depth) st.front = std::max(st.front, mesh_.centroid_x[c]);
   }
+  static constexpr int solid_component = Model::fraction_component >= 0 ? Model::fraction_component : 0;
+  // every cell's (distributed: the root's, from its gathered copy)
   Stats full_stats() {
     step_stats_ = Stats{};
+    const double *mass = states_.cons(0), *solid = states_.cons(solid_component);
     for (int c = 0; c < mesh_.n_cells; ++c) {
       double P[Model::n_prim];
-      solver_.primitive(c, P);
-      add(step_stats_, c, P, speed_of(P));
+      states_.primitive(c, P);
+      add(step_stats_, c, mass[c], solid[c], P, speed_of(P));
     }
     return step_stats_;
   }
@@ -698,7 +786,7 @@ class Run {
       std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
       const std::string file = sc_.name + name;
       vtu_.write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
-      pvd_->add(solver_.time, file);
+      pvd_->add(solver_->time, file);
       writing_ = false;
     });
     ++sum_.outputs_written;
@@ -724,7 +812,7 @@ class Run {
       std::vector<std::string> pieces;
       for (int r = 0; r < Ranks::size(); ++r) pieces.push_back(piece_name(r));
       write_pvtu((dir / (name + ".pvtu")).string(), *fields, pieces);
-      pvd_->add(solver_.time, name + ".pvtu");
+      pvd_->add(solver_->time, name + ".pvtu");
     });
     writing_ = false;
     ++sum_.outputs_written;
@@ -734,7 +822,7 @@ class Run {
   void write_run_end() {
     writing_ = true;
     std::vector<CellField> maps = recorder_.map_fields();
-    if (!(solver_.model().force_density() > 0.0))  // the dry model without bulk_density: no pressures
+    if (!(model_.force_density() > 0.0))  // the dry model without bulk_density: no pressures
       std::erase_if(maps, [](const CellField& f) { return f.name.find("pressure") != std::string::npos || f.name.starts_with("momentum"); });
     vtu_.write(base_ + "_maps.vtu", maps);
     sum_.maps = base_ + "_maps.vtu";
@@ -753,7 +841,7 @@ class Run {
   std::string run_summary_row() const {
     double runout = -INFINITY, area = 0.0, volume = 0.0, speed = 0.0;
     for (int c = 0; c < mesh_.n_cells; ++c) {
-      const double h = solver_.depth(c);
+      const double h = states_.depth(c);
       if (h > sc_.front_depth) runout = std::max(runout, mesh_.centroid_x[c]);
       if (h > sc_.at_rest_depth) area += mesh_.area[c];
       volume += h * mesh_.area[c];
@@ -762,7 +850,7 @@ class Run {
     std::ostringstream head, row;
     row.precision(10);
     head << "t,steps,relative_mass_error,runout_x,deposit_area,volume_on_chute,largest_speed";
-    row << solver_.time << "," << solver_.steps << "," << (total_mass(solver_) + solver_.boundary_outflow - sum_.mass_initial) / sum_.mass_initial
+    row << solver_->time << "," << solver_->steps << "," << (total_mass(states_) + solver_->boundary_outflow - sum_.mass_initial) / sum_.mass_initial
         << "," << (std::isfinite(runout) ? runout : 0.0) << "," << area << "," << volume << "," << speed;
     for (const auto& ob : loads_.obstacles()) {
       const std::string& l = ob.label;
@@ -789,13 +877,14 @@ class Run {
     ck.scene_hash = hash_;
     ck.n_cells = mesh_.n_cells;
     ck.n_cons = Model::n_cons;
-    ck.time = solver_.time;
-    ck.boundary_outflow = solver_.boundary_outflow;
-    ck.steps = solver_.steps;
-    ck.cell_steps = solver_.cell_steps;
+    ck.time = solver_->time;
+    ck.boundary_outflow = solver_->boundary_outflow;
+    ck.steps = solver_->steps;
+    // (distributed: each rank's solver counts its region's cells)
+    ck.cell_steps = dist_ ? start_cell_steps_ + (solver_->steps - start_steps_) * mesh_.n_cells : solver_->cell_steps;
     ck.next_output = static_cast<std::int64_t>(next);
     ck.outputs_written = sum_.outputs_written;
-    ck.state.assign(solver_.cons(0), solver_.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh_.n_cells);
+    ck.state.assign(states_.cons(0), states_.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh_.n_cells);
     ck.h_max.assign(recorder_.h_max().begin(), recorder_.h_max().end());
     ck.speed_max.assign(recorder_.speed_max().begin(), recorder_.speed_max().end());
     ck.maps.assign(recorder_.maps().begin(), recorder_.maps().end());
@@ -816,9 +905,9 @@ class Run {
     }
     const int c = probe_cells_[k];
     double P[Model::n_prim];
-    solver_.primitive(c, P);
+    solver_->primitive(c, P);
     out[0] = P[0], out[1] = P[1], out[2] = P[2];
-    if constexpr (Model::n_outputs > 0) solver_.model().outputs(P, solver_.slope(c), out + 3);
+    if constexpr (Model::n_outputs > 0) model_.outputs(P, solver_->slope(c), out + 3);
   }
   // Distributed: the probes' values from their cells' owners on the root (at the start; after
   // a step, they come with the step's records)
@@ -834,15 +923,15 @@ class Run {
   // records of 1 + probe_width: the probe's position, its values
   void pack_probes(std::vector<double>& mine) const {
     for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
-      const int c = probe_cells_[k];
-      if (!decomposition_.owned[c]) continue;
+      const int c = states_.local(probe_cells_[k]);
+      if (c < 0) continue;  // another rank's
       double P[Model::n_prim];
-      solver_.primitive(c, P);
+      solver_->primitive(c, P);
       mine.push_back(static_cast<double>(k));
       mine.insert(mine.end(), {P[0], P[1], P[2]});
       if constexpr (Model::n_outputs > 0) {
         double o[Model::n_outputs];
-        solver_.model().outputs(P, solver_.slope(c), o);
+        model_.outputs(P, solver_->slope(c), o);
         mine.insert(mine.end(), o, o + Model::n_outputs);
       }
     }
@@ -855,18 +944,18 @@ class Run {
   void write_diagnostics(double dt) {
     writing_ = true;
     const Stats st = step_stats_;
-    const long active = dist_ ? active_total_ : solver_.active_cells();
+    const long active = dist_ ? active_total_ : solver_->active_cells();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start_).count();
     std::ostringstream line;
     line.precision(12);
-    line << solver_.time << "," << dt << "," << st.mass << "," << st.solid << "," << st.ke << "," << st.vmax << ","
+    line << solver_->time << "," << dt << "," << st.mass << "," << st.solid << "," << st.ke << "," << st.vmax << ","
          << (std::isfinite(st.front) ? st.front : 0.0) << "," << active << "," << wall << "\n";
     diag_.write(line.str());
-    if (loads_file_.is_open() && dt > 0.0) loads_file_.write(loads_.row(solver_.time, dt));
+    if (loads_file_.is_open() && dt > 0.0) loads_file_.write(loads_.row(solver_->time, dt));
     if (probes_.is_open()) {
       std::ostringstream p;
       p.precision(10);
-      p << solver_.time;
+      p << solver_->time;
       for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
         double values[probe_width];
         probe_values(k, values);
@@ -883,7 +972,11 @@ class Run {
   const RunOptions& opt_;
   const Mesh& mesh_;
   ChuteProfile chute_;
-  Solver<Model> solver_;
+  Model model_;
+  std::vector<BoundaryCondition> conditions_;  // per boundary name of the mesh
+  std::unique_ptr<LocalRegion> region_;        // distributed: this rank's region, the solver's mesh and numbers
+  std::unique_ptr<Solver<Model>> solver_;      // on the whole mesh, or distributed on this rank's region
+  CellStates<Model> states_;
   ObstacleLoads<Model> loads_;
   FieldRecorder<Model> recorder_;
   VtuWriter vtu_;
@@ -905,8 +998,9 @@ class Run {
   Decomposition decomposition_;
   std::unique_ptr<RankExchange> exchange_;
   std::vector<std::vector<int>> owned_by_;  // the root's: each rank's owned cells, ascending
-  bool gathered_ = true;                    // the root holds every cell's current state (gather)
-  bool untrimmed_ = true;                   // this rank holds cells out of its region (trim)
+  bool gathered_ = false;                   // the root's copy holds every cell's current state (gather)
+  std::vector<int> gate_edges_;             // the whole mesh's
+  long start_cell_steps_ = 0, start_steps_ = 0;  // the solver's counters at the start (or restart)
   long active_total_ = 0;                   // the step's active cells over the ranks
   double imbalance_ = 1.0;                  // the most active cells a rank owns over the mean
   long last_repartition_ = 0;               // the step of the last partition

@@ -84,7 +84,9 @@ double cell_average(const Mesh& m, int c, F&& f) {
   return sum / (n * n);
 }
 
-// Sets the scene's initial state on a dry-model solver.
+// The scene's initial depth in cell c (its cell average).
+double initial_depth(const Mesh& m, int c, const InitialCondition& ic);
+// Sets the scene's initial state on a solver.
 template <class Model>
 void set_initial_state(Solver<Model>& solver, const InitialCondition& ic);
 

@@ -138,4 +138,46 @@ Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const
   return d;
 }
 
+LocalRegion local_region(const Mesh& mesh, const Decomposition& whole) {
+  LocalRegion r;
+  r.part = sub_mesh(mesh, whole.region, region_rim);
+  const Mesh& m = r.part.mesh;
+  const std::vector<int>& global = r.part.cell;
+  std::vector<int> local(mesh.n_cells, -1);
+  for (int l = 0; l < m.n_cells; ++l) local[global[l]] = l;
+  Decomposition& d = r.decomposition;
+  d.rank = whole.rank;
+  d.ranks = whole.ranks;
+  d.halo_depth = whole.halo_depth;
+  d.block_owner = whole.block_owner;
+  d.region_numbers = true;
+  d.global_cell = global;
+  d.owned.resize(m.n_cells);
+  d.region.assign(m.n_cells, 1);
+  d.seedable.resize(m.n_cells);
+  d.beside_received.resize(m.n_cells);
+  for (int l = 0; l < m.n_cells; ++l) {
+    const int c = global[l];
+    d.owned[l] = whole.owned[c];
+    d.seedable[l] = whole.seedable[c];
+    d.beside_received[l] = whole.beside_received[c];
+  }
+  for (const int c : whole.owned_cells) d.owned_cells.push_back(local[c]);
+  for (const auto& peer : whole.peers) {
+    Decomposition::Peer p{peer.rank, {}, {}};
+    for (const int c : peer.send) p.send.push_back(local[c]);
+    for (const int c : peer.recv) p.recv.push_back(local[c]);
+    d.peers.push_back(std::move(p));
+  }
+  // the boundary edges' places in the whole mesh's list (the solver's order: by edge)
+  std::vector<int> slot(mesh.n_edges, -1);
+  for (int e = 0; e < mesh.n_edges; ++e)
+    if (mesh.is_boundary(e)) slot[e] = d.whole_boundary_edges++;
+  for (int e = 0; e < m.n_edges; ++e)
+    if (m.is_boundary(e)) d.boundary_slot.push_back(slot[r.part.edge[e]]);  // -1: a cut edge (interior in the whole mesh)
+  r.owned_local.assign(mesh.n_cells, -1);
+  for (const int c : whole.owned_cells) r.owned_local[c] = local[c];
+  return r;
+}
+
 }  // namespace granfv

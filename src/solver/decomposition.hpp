@@ -30,6 +30,12 @@ struct Decomposition {
   };
   std::vector<Peer> peers;
   std::vector<int> owned_cells;         // ascending
+  // A decomposition in a region's own numbers (local_region; the region may be empty): per cell
+  // its index in the whole mesh; per boundary edge of the region's mesh (in edge order) its place
+  // among the whole mesh's boundary edges (-1: a cut edge), and how many the whole mesh has.
+  bool region_numbers = false;
+  std::vector<int> global_cell, boundary_slot;
+  int whole_boundary_edges = 0;
   bool distributed() const { return ranks > 1; }
   int owner_of_cell(int c) const;
 };
@@ -52,6 +58,18 @@ Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const
 // the blocks they share, most first, each part and rank matched once (greedy); a part without
 // a match takes the lowest rank left. The same on every rank.
 std::vector<int> relabel_parts(const std::vector<int>& owner, const std::vector<int>& previous, int ranks);
+
+// This rank's region as a mesh of its own, and its decomposition in that mesh's numbers: what
+// the rank's solver computes on (docs/distributed.md). The region's cells keep their order
+// (sub_mesh), its cut edges are a boundary named region_rim (a wall for the solver: no owned cell
+// reads across it), every mark and peer list is in local numbers.
+inline constexpr const char* region_rim = "granfv:region_rim";
+struct LocalRegion {
+  SubMesh part;
+  Decomposition decomposition;
+  std::vector<int> owned_local;  // per whole-mesh cell: its local index where this rank owns it, else -1
+};
+LocalRegion local_region(const Mesh& mesh, const Decomposition& whole);
 
 // The owner of every block (the first part of decompose(): the same on every rank).
 std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector<int>& block_weights = {});

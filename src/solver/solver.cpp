@@ -311,7 +311,9 @@ void Solver<Model>::compute_primitives(const double* U) {
 template <FlowModel Model>
 std::string Solver<Model>::failure_message(int c, const std::string& what) const {
   std::ostringstream s;
-  s << "step " << steps + 1 << " at t = " << time << " s: cell " << c << " at (x, y) = (" << mesh_.centroid_x[c] << ", "
+  // (a region's solver names the cell by its number in the whole mesh)
+  const bool local = decomposition_ && decomposition_->region_numbers;
+  s << "step " << steps + 1 << " at t = " << time << " s: cell " << (local ? decomposition_->global_cell[c] : c) << " at (x, y) = (" << mesh_.centroid_x[c] << ", "
     << mesh_.centroid_y[c] << "): " << what << "; state restored to the last good step";
   return s.str();
 }
@@ -506,18 +508,22 @@ void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankEx
 
 template <FlowModel Model>
 void Solver<Model>::owned_outflow_parts(double dt) {
-  // each boundary edge's two factors from its cell's owner; +inf on every other rank
+  // each boundary edge's two factors from its cell's owner; +inf on every other rank (in the
+  // whole mesh's list of boundary edges where the solver's mesh is a region's)
   const std::size_t nb = boundary_edges_.size();
-  outflow_parts_.assign(2 * nb, INFINITY);
+  const bool region = decomposition_->region_numbers;
+  const std::vector<int>& slot = decomposition_->boundary_slot;
+  outflow_parts_.assign(2 * (region ? decomposition_->whole_boundary_edges : nb), INFINITY);
   for (std::size_t k = 0; k < nb; ++k) {
     const int e = boundary_edges_[k];
     const int c = mesh_.edge_cells[e][0];
-    if (!decomposition_->owned[c]) continue;
+    if (!decomposition_->owned[c]) continue;  // (a cut edge's cell is never owned)
+    const std::size_t at = region ? static_cast<std::size_t>(slot[k]) : k;
     const bool in = active_.edge_in(e);
     const double H = in ? flux_[static_cast<std::size_t>(e) * NC] : 0.0;
     const double f = options_.draining && H > 0.0 ? drain_[c] : 1.0;
-    outflow_parts_[2 * k] = in ? dt * mesh_.edge_length[e] * f : 0.0;
-    outflow_parts_[2 * k + 1] = H;
+    outflow_parts_[2 * at] = in ? dt * mesh_.edge_length[e] * f : 0.0;
+    outflow_parts_[2 * at + 1] = H;
   }
 }
 

@@ -116,9 +116,10 @@ class Solver {
   // A distributed run (docs/distributed.md): this rank computes its region of the mesh (its
   // owned cells and their ghosts), receives the ghosts' states from their owners at every stage,
   // and takes the step, the choice to unfreeze and any failure over all ranks, so that its owned
-  // cells get the serial run's bits. The arrays stay the whole mesh's; cells outside the region
-  // are never read for an owned cell. Both must outlive the solver (or the next call, which
-  // repartitions: every cell of the new region must then hold its current state).
+  // cells get the serial run's bits. The solver's mesh is the region's (local_region: the
+  // decomposition in its numbers), or the whole mesh, whose cells outside the region are never
+  // read for an owned cell. Both must outlive the solver (or the next call, which repartitions:
+  // every cell of the new region must then hold its current state).
   void set_decomposition(const Decomposition& decomposition, RankExchange& exchange);
   const Decomposition* decomposition() const { return decomposition_; }
 

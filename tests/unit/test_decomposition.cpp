@@ -126,3 +126,63 @@ TEST(Decomposition, ARepartitionKeepsThePreviousOwnersBlocks) {
   }
   EXPECT_LT(total_kept, 0.7 * total_fresh);
 }
+
+TEST(Decomposition, ARegionsOwnMeshCarriesItsMarksPeersAndTheWholeMeshsBoundaryPlaces) {
+  // local_region: what a rank's solver computes on, in the region's numbers
+  const Mesh m = test::rectangle(0, 2, 0, 1, 0.03);
+  std::vector<int> whole_boundary;  // the whole mesh's boundary edges, in edge order
+  for (int e = 0; e < m.n_edges; ++e)
+    if (m.is_boundary(e)) whole_boundary.push_back(e);
+  const int ranks = 3;
+  for (int r = 0; r < ranks; ++r) {
+    const Decomposition d = decompose(m, ranks, r, 2);
+    const LocalRegion region = local_region(m, d);
+    const Mesh& part = region.part.mesh;
+    const Decomposition& local = region.decomposition;
+    const std::vector<int>& global = region.part.cell;
+    ASSERT_EQ(part.n_cells, std::count(d.region.begin(), d.region.end(), 1));
+    EXPECT_TRUE(local.region_numbers);
+    EXPECT_EQ(local.global_cell, global);
+    EXPECT_TRUE(std::is_sorted(global.begin(), global.end())) << "the region's cells keep their order";
+    EXPECT_EQ(local.block_owner, d.block_owner);
+    for (int l = 0; l < part.n_cells; ++l) {
+      EXPECT_EQ(local.owned[l], d.owned[global[l]]);
+      EXPECT_EQ(local.seedable[l], d.seedable[global[l]]);
+      EXPECT_EQ(local.beside_received[l], d.beside_received[global[l]]);
+      EXPECT_EQ(local.region[l], 1);
+    }
+    ASSERT_EQ(local.owned_cells.size(), d.owned_cells.size());
+    for (std::size_t k = 0; k < d.owned_cells.size(); ++k) EXPECT_EQ(global[local.owned_cells[k]], d.owned_cells[k]);
+    ASSERT_EQ(local.peers.size(), d.peers.size());
+    for (std::size_t p = 0; p < d.peers.size(); ++p) {
+      EXPECT_EQ(local.peers[p].rank, d.peers[p].rank);
+      for (const auto& [mine, whole] : {std::pair(&local.peers[p].send, &d.peers[p].send), std::pair(&local.peers[p].recv, &d.peers[p].recv)}) {
+        ASSERT_EQ(mine->size(), whole->size());
+        for (std::size_t k = 0; k < whole->size(); ++k) EXPECT_EQ(global[(*mine)[k]], (*whole)[k]);
+      }
+    }
+    for (int c = 0; c < m.n_cells; ++c)
+      if (d.owned[c]) EXPECT_EQ(global[region.owned_local[c]], c);
+      else EXPECT_EQ(region.owned_local[c], -1);
+    // each boundary edge of the region's mesh: the whole mesh's (its place there, the same edge)
+    // or a cut edge, which no owned cell has
+    EXPECT_EQ(local.whole_boundary_edges, static_cast<int>(whole_boundary.size()));
+    std::size_t k = 0, kept = 0;
+    for (int e = 0; e < part.n_edges; ++e) {
+      if (!part.is_boundary(e)) continue;
+      ASSERT_LT(k, local.boundary_slot.size());
+      const int slot = local.boundary_slot[k++];
+      if (slot < 0) {
+        EXPECT_FALSE(m.is_boundary(region.part.edge[e]));
+        EXPECT_FALSE(local.owned[part.edge_cells[e][0]]) << "an owned cell beside a cut edge";
+      } else {
+        ++kept;
+        EXPECT_EQ(whole_boundary[slot], region.part.edge[e]);
+      }
+    }
+    EXPECT_EQ(k, local.boundary_slot.size());
+    std::size_t in_region = 0;
+    for (const int e : whole_boundary) in_region += d.region[m.edge_cells[e][0]];
+    EXPECT_EQ(kept, in_region);
+  }
+}

@@ -72,7 +72,11 @@ TEST(Loads, LakeAtRestAgainstABlockGivesTheHydrostaticForce) {
         const double P[3] = {mesh.centroid_x[c] < 0.51 ? lake : 0.0, 0.0, 0.0};
         s.set_primitive(c, P);
       }
-      run_detail::ObstacleLoads<DryModel> loads(s, ChuteProfile({{1.0, 0.0, 0.0}}));
+      const ChuteProfile flat({{1.0, 0.0, 0.0}});
+      run_detail::CellStates<DryModel> states(mesh, flat);
+      states.attach(s, nullptr);
+      run_detail::ObstacleLoads<DryModel> loads(states, flat);
+      loads.attach(s, nullptr);
       ASSERT_EQ(loads.obstacles().size(), 1u);
       EXPECT_EQ(loads.obstacles()[0].label, "block");
       const double exact = rho * g * H * H * W / 2;
@@ -181,7 +185,10 @@ TEST(Loads, StreamStoppedByAWallLoadsItWithTheReflectedBore) {
     const double P[3] = {stream ? h0 : 0.0, stream ? u0 : 0.0, 0.0};
     s.set_primitive(c, P);
   }
-  run_detail::ObstacleLoads<DryModel> loads(s, level);
+  run_detail::CellStates<DryModel> states(mesh, level);
+  states.attach(s, nullptr);
+  run_detail::ObstacleLoads<DryModel> loads(states, level);
+  loads.attach(s, nullptr);
   while (s.time < 1.0) loads.record(s.step(1.0 - s.time), s.time);
   const double wall = rho * g * h1 * h1 * W / 2;
   const double hydrodynamic = rho * h0 * u0 * u0 * W + rho * g * h0 * h0 * W / 2;
