@@ -182,46 +182,47 @@ class FieldRecorder {
 
   // The output fields of the current state, in buffers kept from one output to the next (fresh
   // memory costs a page fault per 4 KiB here, more than filling it). With `cells` (a distributed
-  // rank's piece), only those cells' entries are made: the others keep older values.
+  // rank's piece), those cells' values in their order (VtuWriter's piece).
   const std::vector<CellField>& fields(const std::vector<int>* cells = nullptr) const {
-    const int n = s_.n_cells();
     const Mesh& m = s_.mesh();
-    if (fields_.empty()) {
+    std::vector<CellField>& f = cells ? piece_fields_ : fields_;
+    const int count = cells ? static_cast<int>(cells->size()) : s_.n_cells();
+    if (f.empty() || f[0].values.size() != static_cast<std::size_t>(count)) {
+      f.clear();
       for (const auto& [name, components] : std::initializer_list<std::pair<const char*, int>>{
                {"h", 1}, {"velocity", 3}, {"speed", 1}, {"bed", 1}, {"surface", 1}, {"at_rest", 1}, {"h_max", 1}, {"speed_max", 1}})
-        fields_.push_back(CellField{name, components, std::vector<double>(static_cast<std::size_t>(components) * n)});
-      for (int k = 0; k < Model::n_outputs; ++k)
-        fields_.push_back(CellField{Model::output_names[k], 1, std::vector<double>(n)});
-      fields_[3].values = m.cell_bed;
+        f.push_back(CellField{name, components, std::vector<double>(static_cast<std::size_t>(components) * count)});
+      for (int k = 0; k < Model::n_outputs; ++k) f.push_back(CellField{Model::output_names[k], 1, std::vector<double>(count)});
     }
-    double *h = fields_[0].values.data(), *vel = fields_[1].values.data(), *speed = fields_[2].values.data(),
-           *surface = fields_[4].values.data(), *rest = fields_[5].values.data();
-    const int count = cells ? static_cast<int>(cells->size()) : n;
+    double *h = f[0].values.data(), *vel = f[1].values.data(), *speed = f[2].values.data(), *bed = f[3].values.data(),
+           *surface = f[4].values.data(), *rest = f[5].values.data(), *h_max = f[6].values.data(),
+           *speed_max = f[7].values.data();
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < count; ++k) {
       const int c = cells ? (*cells)[k] : k;
       double P[Model::n_prim];
       s_.primitive(c, P);
       const double sp = speed_of(P);
-      h[c] = P[0];
-      double* u = vel + 3 * static_cast<std::size_t>(c);
+      h[k] = P[0];
+      double* u = vel + 3 * static_cast<std::size_t>(k);
       if (scene_.physical_frame) {  // u e_downslope + v e_y
         u[0] = P[1] * downslope_[2 * c], u[1] = P[2], u[2] = P[1] * downslope_[2 * c + 1];
       } else {
         u[0] = P[1], u[1] = P[2], u[2] = 0.0;
       }
-      speed[c] = sp;
-      surface[c] = m.cell_bed[c] + P[0];
-      rest[c] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
+      speed[k] = sp;
+      bed[k] = m.cell_bed[c];
+      surface[k] = m.cell_bed[c] + P[0];
+      rest[k] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
+      h_max[k] = h_max_[c];
+      speed_max[k] = speed_max_[c];
       if constexpr (Model::n_outputs > 0) {
         double o[Model::n_outputs];
         s_.model().outputs(P, s_.slope(c), o);
-        for (int k = 0; k < Model::n_outputs; ++k) fields_[8 + k].values[c] = o[k];
+        for (int j = 0; j < Model::n_outputs; ++j) f[8 + j].values[k] = o[j];
       }
     }
-    std::copy(h_max_.begin(), h_max_.end(), fields_[6].values.begin());
-    std::copy(speed_max_.begin(), speed_max_.end(), fields_[7].values.begin());
-    return fields_;
+    return f;
   }
 
  private:
@@ -230,7 +231,9 @@ class FieldRecorder {
   std::vector<double> h_max_, speed_max_;
   std::vector<double> maps_;  // n_maps arrays of n_cells
   std::vector<double> downslope_;
-  mutable std::vector<CellField> fields_;  // fields(): h, velocity, speed, bed, surface, at_rest, h_max, speed_max, the model's
+  // fields(): h, velocity, speed, bed, surface, at_rest, h_max, speed_max, the model's; of every
+  // cell, and of a piece's cells
+  mutable std::vector<CellField> fields_, piece_fields_;
 };
 
 inline std::vector<double> output_schedule(const Scene& sc) {

@@ -100,21 +100,15 @@ void VtuWriter::write(const std::string& path, const std::vector<CellField>& fie
   grid->GetPointData()->AddArray(bed);
   vtkCellData* data = grid->GetCellData();
   data->Initialize();  // the last file's fields out
+  const std::size_t count = piece_ ? cells_.size() : static_cast<std::size_t>(n_cells_);
   for (const auto& f : fields) {
-    if (f.values.size() != static_cast<std::size_t>(f.components) * n_cells_)
+    if (f.values.size() != static_cast<std::size_t>(f.components) * count)
       throw std::logic_error("VtuWriter: field " + f.name + " has the wrong size");
     vtkNew<vtkDoubleArray> a;
     a->SetName(f.name.c_str());
     a->SetNumberOfComponents(f.components);
-    if (piece_) {  // the piece's cells' values
-      a->SetNumberOfTuples(static_cast<vtkIdType>(cells_.size()));
-      double* to = a->GetPointer(0);
-      for (const int c : cells_)
-        for (int k = 0; k < f.components; ++k) *to++ = f.values[static_cast<std::size_t>(c) * f.components + k];
-    } else {
-      // the field's own memory, not a copy (save = 1: VTK does not free it); it outlives the write
-      a->SetArray(const_cast<double*>(f.values.data()), static_cast<vtkIdType>(f.values.size()), 1);
-    }
+    // the field's own memory, not a copy (save = 1: VTK does not free it); it outlives the write
+    a->SetArray(const_cast<double*>(f.values.data()), static_cast<vtkIdType>(f.values.size()), 1);
     data->AddArray(a);
   }
   if (piece_) {

@@ -22,8 +22,8 @@ struct CellField {
 // (SPEC §2 embedding with e = b), else the flat (x, y, b) frame. The points, triangles and bed
 // are built once per writer; each file adds only its fields.
 // With `cells`, a piece (a distributed rank's, docs/distributed.md): only those cells (and the
-// nodes they use), each field's values taken from the whole mesh's, and the cells' indices in the
-// whole mesh as the integer cell field "cell_id".
+// nodes they use), each field's values those cells' in their order, and the cells' indices in
+// the whole mesh as the integer cell field "cell_id".
 class VtuWriter {
  public:
   VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical, const std::vector<int>* cells = nullptr);
