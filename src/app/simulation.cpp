@@ -35,7 +35,7 @@ class Run {
  public:
   Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model, std::vector<BoundaryCondition> bcs)
       : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), model_(model), conditions_(std::move(bcs)),
-        states_(mesh, chute_), loads_(states_, chute_), recorder_(states_, chute_, sc), vtu_(mesh, chute_, sc.physical_frame),
+        states_(mesh, chute_), loads_(states_, chute_), recorder_(states_, chute_, sc),
         schedule_(output_schedule(sc)), hash_(scene_hash(sc, mesh)) {}
 
   RunSummary execute() {
@@ -114,7 +114,7 @@ class Run {
             (opt_.stop_after_steps >= 0 && solver_->steps - steps_at_start >= opt_.stop_after_steps)) {
           sum_.interrupted = true;
           gather();
-          on_root([&] { vtu_.write(base_ + "_interrupted.vtu", recorder_.fields()); });
+          on_root([&] { whole_vtu().write(base_ + "_interrupted.vtu", recorder_.fields()); });
           write_checkpoint_file(next);
           break;
         }
@@ -162,7 +162,7 @@ class Run {
       gather();
       if (!root_) throw RunFailure(failure);  // the root writes and tells
       try {
-        vtu_.write(base_ + "_last_good.vtu", recorder_.fields());
+        whole_vtu().write(base_ + "_last_good.vtu", recorder_.fields());
       } catch (const std::exception& e) {
         lost += "; the last good state was not written (" + std::string(e.what()) + ")";
       }
@@ -785,11 +785,17 @@ class Run {
       char name[64];
       std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
       const std::string file = sc_.name + name;
-      vtu_.write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
+      whole_vtu().write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
       pvd_->add(solver_->time, file);
       writing_ = false;
     });
     ++sum_.outputs_written;
+  }
+
+  // The writer of outputs of the whole mesh (made at the first: distributed, the root alone writes them)
+  VtuWriter& whole_vtu() {
+    if (!vtu_) vtu_ = std::make_unique<VtuWriter>(mesh_, chute_, sc_.physical_frame);
+    return *vtu_;
   }
 
   // Distributed: the output as one piece per rank, its owned cells (NAME_NNNN_pR.vtu), and on
@@ -824,7 +830,7 @@ class Run {
     std::vector<CellField> maps = recorder_.map_fields();
     if (!(model_.force_density() > 0.0))  // the dry model without bulk_density: no pressures
       std::erase_if(maps, [](const CellField& f) { return f.name.find("pressure") != std::string::npos || f.name.starts_with("momentum"); });
-    vtu_.write(base_ + "_maps.vtu", maps);
+    whole_vtu().write(base_ + "_maps.vtu", maps);
     sum_.maps = base_ + "_maps.vtu";
     if (!loads_.empty()) {
       loads_.settle_volumes(sc_.at_rest_depth, sc_.at_rest_speed);
@@ -979,7 +985,7 @@ class Run {
   CellStates<Model> states_;
   ObstacleLoads<Model> loads_;
   FieldRecorder<Model> recorder_;
-  VtuWriter vtu_;
+  std::unique_ptr<VtuWriter> vtu_;  // the whole mesh's outputs (whole_vtu: the root's, made at its first)
   std::unique_ptr<VtuWriter> piece_vtu_;  // distributed: this rank's piece of each output (write_pieces)
   Checkpoint checkpoint_;
   std::vector<double> schedule_;
