@@ -88,15 +88,14 @@ class ObstacleLoads {
     }
   }
 
-  // The solver whose budgets the terms come from: the budgeted cells it owns (owned_local: per
-  // whole-mesh cell its index in the solver where this rank owns it, else -1; null: the solver
-  // is on the whole mesh and owns every cell)
-  void attach(Solver<Model>& solver, const std::vector<int>* owned_local) {
+  // The solver whose budgets the terms come from: the budgeted cells it owns (region: the rank's
+  // region the solver is on; null: the solver is on the whole mesh and owns every cell)
+  void attach(Solver<Model>& solver, const LocalRegion* region) {
     solver_ = &solver;
     std::vector<int> local;
     at_.assign(cells_.size(), -1);
     for (std::size_t k = 0; k < cells_.size(); ++k) {
-      const int l = owned_local ? (*owned_local)[cells_[k]] : cells_[k];
+      const int l = region ? region->owned_local(cells_[k]) : cells_[k];
       if (l >= 0) at_[k] = static_cast<int>(local.size()), local.push_back(l);
     }
     solver.set_budget_cells(std::move(local));

@@ -25,18 +25,17 @@ class CellStates {
  public:
   static constexpr int NC = Model::n_cons, NP = Model::n_prim;
   CellStates(const Mesh& mesh, const ChuteProfile& chute) : mesh_(mesh), chute_(chute) {}
-  // owned_local: per whole-mesh cell its index in s where this rank owns it, else -1 (null: s is
-  // on the whole mesh)
-  void attach(const Solver<Model>& s, const std::vector<int>* owned_local) {
+  // region: the rank's region s is on (null: s is on the whole mesh)
+  void attach(const Solver<Model>& s, const LocalRegion* region) {
     solver_ = &s;
-    owned_local_ = owned_local;
+    region_ = region;
   }
   const Mesh& mesh() const { return mesh_; }
   int n_cells() const { return mesh_.n_cells; }
   const Model& model() const { return solver_->model(); }
   const Solver<Model>& solver() const { return *solver_; }
   // cell c's index in the solver, -1 where another rank owns it
-  int local(int c) const { return owned_local_ ? (*owned_local_)[c] : c; }
+  int local(int c) const { return region_ ? region_->owned_local(c) : c; }
   void primitive(int c, double* P) const {
     if (const int l = local(c); l >= 0) return solver_->primitive(l, P);
     std::copy_n(&copy_P_[static_cast<std::size_t>(c) * NP], NP, P);
@@ -53,7 +52,7 @@ class CellStates {
   }
   // the whole mesh's conserved states, cons(v)[c] (distributed: the root's copy)
   const double* cons(int v) const {
-    return owned_local_ ? copy_U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells : solver_->cons(v);
+    return region_ ? copy_U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells : solver_->cons(v);
   }
   // the root's copy of cell c: its state and primitives
   void set_copy(int c, const double* U, const double* P) {
@@ -67,7 +66,7 @@ class CellStates {
   const Mesh& mesh_;
   const ChuteProfile& chute_;
   const Solver<Model>* solver_ = nullptr;
-  const std::vector<int>* owned_local_ = nullptr;
+  const LocalRegion* region_ = nullptr;
   std::vector<double> copy_U_, copy_P_;
 };
 

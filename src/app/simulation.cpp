@@ -278,7 +278,7 @@ class Run {
     if (!root_) return;
     double record[cell_width];
     for (const int c : decomposition_.owned_cells) {
-      pack_cell(*solver_, region_->owned_local[c], c, record);
+      pack_cell(*solver_, region_->owned_local(c), c, record);
       states_.set_copy(c, record, record + Model::n_cons);
     }
     for (int r = 1; r < Ranks::size(); ++r) {
@@ -296,7 +296,7 @@ class Run {
     out.resize(decomposition_.owned_cells.size() * cell_width);
     double* at = out.data();
     for (const int c : decomposition_.owned_cells) {
-      pack_cell(*solver_, region_->owned_local[c], c, at);
+      pack_cell(*solver_, region_->owned_local(c), c, at);
       at += cell_width;
     }
   }
@@ -371,9 +371,9 @@ class Run {
   // cells' states, the loads' budgets, the gate's edges (those inside the region).
   void build_solver(const Mesh& mesh, std::vector<BoundaryCondition> conditions) {
     solver_ = std::make_unique<Solver<Model>>(mesh, chute_, model_, sc_.numerics, std::move(conditions));
-    const std::vector<int>* owned_local = dist_ ? &region_->owned_local : nullptr;
-    states_.attach(*solver_, owned_local);
-    loads_.attach(*solver_, owned_local);
+    const LocalRegion* region = dist_ ? region_.get() : nullptr;
+    states_.attach(*solver_, region);
+    loads_.attach(*solver_, region);
     if (gate_edges_.empty()) return;
     std::vector<int> edges = gate_edges_;
     if (dist_) {
@@ -470,7 +470,7 @@ class Run {
     }
     const std::vector<int>& blocks = *material;
     const int nb = static_cast<int>(blocks.size()), n = mesh_.n_cells;
-    const int* local = dist_ ? region_->owned_local.data() : nullptr;
+    const LocalRegion* region = dist_ ? region_.get() : nullptr;
     const double *mass = solver_->cons(0), *solid = solver_->cons(solid_component);
     block_stats_.assign(nb, Stats{});
     int first_too_fast = n;
@@ -478,7 +478,7 @@ class Run {
     for (int k = 0; k < nb; ++k) {
       Stats st;
       for (int c = blocks[k] * block_cells; c < std::min(n, (blocks[k] + 1) * block_cells); ++c) {
-        const int l = local ? local[c] : c;
+        const int l = region ? region->owned_local(c) : c;
         double P[Model::n_prim];
         solver_->primitive(l, P);
         const double speed = speed_of(P);
@@ -678,7 +678,7 @@ class Run {
     std::vector<unsigned char> active(solver_->n_cells(), 0);
     for (const int l : solver_->active_cell_list()) active[l] = 1;
     std::vector<int> weights((mesh_.n_cells + B - 1) / B, 0);
-    for (const int c : decomposition_.owned_cells) weights[c / B] += active[region_->owned_local[c]];
+    for (const int c : decomposition_.owned_cells) weights[c / B] += active[region_->owned_local(c)];
     Ranks::sum(weights);
     for (int& w : weights) ++w;
     return weights;
@@ -705,14 +705,14 @@ class Run {
       }
     std::vector<double> kept(own.size() * Model::n_cons);
     for (std::size_t k = 0; k < own.size(); ++k)
-      for (int v = 0; v < Model::n_cons; ++v) kept[k * Model::n_cons + v] = solver_->cons(v)[region_->owned_local[own[k]]];
+      for (int v = 0; v < Model::n_cons; ++v) kept[k * Model::n_cons + v] = solver_->cons(v)[region_->owned_local(own[k])];
     Ranks::all_to_all(wanted, asked);
     for (int r = 0; r < ranks; ++r) {
       answers[r].resize(asked[r].size() * cell_width);
       double* at = answers[r].data();
       for (const double cell : asked[r]) {
         const int c = static_cast<int>(cell);
-        pack_cell(*solver_, region_->owned_local[c], c, at);
+        pack_cell(*solver_, region_->owned_local(c), c, at);
         at += cell_width;
       }
     }

@@ -175,8 +175,9 @@ LocalRegion local_region(const Mesh& mesh, const Decomposition& whole) {
     if (mesh.is_boundary(e)) slot[e] = d.whole_boundary_edges++;
   for (int e = 0; e < m.n_edges; ++e)
     if (m.is_boundary(e)) d.boundary_slot.push_back(slot[r.part.edge[e]]);  // -1: a cut edge (interior in the whole mesh)
-  r.owned_local.assign(mesh.n_cells, -1);
-  for (const int c : whole.owned_cells) r.owned_local[c] = local[c];
+  r.owned_block_first.assign(whole.block_owner.size(), -1);
+  for (const int c : whole.owned_cells)
+    if (c % B == 0) r.owned_block_first[c / B] = local[c];
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mesh/mesh.hpp"
+#include "solver/active_set.hpp"
 
 namespace granfv {
 
@@ -67,7 +68,14 @@ inline constexpr const char* region_rim = "granfv:region_rim";
 struct LocalRegion {
   SubMesh part;
   Decomposition decomposition;
-  std::vector<int> owned_local;  // per whole-mesh cell: its local index where this rank owns it, else -1
+  // per block of the whole mesh: where this rank owns it, the local index of its first cell (its
+  // cells follow in order: the region keeps the whole mesh's order), else -1
+  std::vector<int> owned_block_first;
+  // whole-mesh cell c's local index where this rank owns it, else -1
+  int owned_local(int c) const {
+    const int first = owned_block_first[c / ActiveSet::block_cells];
+    return first < 0 ? -1 : first + c % ActiveSet::block_cells;
+  }
 };
 LocalRegion local_region(const Mesh& mesh, const Decomposition& whole);
 

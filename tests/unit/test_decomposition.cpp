@@ -162,8 +162,8 @@ TEST(Decomposition, ARegionsOwnMeshCarriesItsMarksPeersAndTheWholeMeshsBoundaryP
       }
     }
     for (int c = 0; c < m.n_cells; ++c)
-      if (d.owned[c]) EXPECT_EQ(global[region.owned_local[c]], c);
-      else EXPECT_EQ(region.owned_local[c], -1);
+      if (d.owned[c]) EXPECT_EQ(global[region.owned_local(c)], c);
+      else EXPECT_EQ(region.owned_local(c), -1);
     // each boundary edge of the region's mesh: the whole mesh's (its place there, the same edge)
     // or a cut edge, which no owned cell has
     EXPECT_EQ(local.whole_boundary_edges, static_cast<int>(whole_boundary.size()));
