@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/run_parts.hpp"
+#include "common/bytes.hpp"
 #include "solver/solver.hpp"
 
 namespace granfv {
@@ -44,6 +45,7 @@ class ObstacleLoads {
   // the obstacles of the states' (whole) mesh; attach() gives a solver their cells to budget
   ObstacleLoads(const CellStates<Model>& s, const ChuteProfile& chute) : s_(s) {
     const Mesh& m = s.mesh();
+    if (m.outline_only) return;  // a distributed rank's: the root's outline follows (set_outline)
     std::vector<int>& budget = cells_;
     std::vector<std::vector<int>> cells_of(m.region_names.size());  // one pass over the cells
     for (int c = 0; c < m.n_cells; ++c)
@@ -100,6 +102,34 @@ class ObstacleLoads {
     }
     solver.set_budget_cells(std::move(local));
   }
+  // What a distributed rank that does not hold the mesh needs of the obstacles: their labels,
+  // their budgeted cells and crest exits (the root's, the sums and the summary stay there)
+  std::string outline() const {
+    ByteWriter out;
+    out.put(cells_);
+    out.put(static_cast<std::uint64_t>(obstacles_.size()));
+    for (const Obstacle& ob : obstacles_) {
+      std::vector<std::size_t> at;
+      std::vector<int> edge;
+      for (const auto& [k, i] : ob.crest_exits) at.push_back(k), edge.push_back(i);
+      out.put(ob.label), out.put(ob.region), out.put(ob.first), out.put(ob.count), out.put(at), out.put(edge);
+    }
+    return std::move(out.bytes());
+  }
+  void set_outline(const std::string& bytes) {
+    ByteReader in(bytes);
+    in.get(cells_);
+    std::uint64_t n = 0;
+    in.get(n);
+    obstacles_.assign(n, Obstacle{});
+    for (Obstacle& ob : obstacles_) {
+      std::vector<std::size_t> at;
+      std::vector<int> edge;
+      in.get(ob.label), in.get(ob.region), in.get(ob.first), in.get(ob.count), in.get(at), in.get(edge);
+      for (std::size_t j = 0; j < at.size(); ++j) ob.crest_exits.emplace_back(at[j], edge[j]);
+    }
+  }
+
   // the budgeted cells, in the whole mesh's numbers; whether this rank owns cell k of them
   const std::vector<int>& cells() const { return cells_; }
   bool owns(std::size_t k) const { return at_[k] >= 0; }
@@ -139,7 +169,7 @@ class ObstacleLoads {
     const double shear_x = -rho * b.rest[mx] / step_length, shear_y = -rho * b.rest[my] / step_length;
     out[0] = -rho * b.bed[0] / step_length + shear_x;
     out[1] = -rho * b.bed[1] / step_length + shear_y;
-    out[2] = P[0] > 0.0 ? rho * model.weight(P, s_.slope(c).cos_zeta) * s_.mesh().area[c] : 0.0;
+    out[2] = P[0] > 0.0 ? rho * model.weight(P, s_.slope(c).cos_zeta) * s_.area(c) : 0.0;
     out[3] = shear_x;
   }
   // the depth that left budgeted cell k's crest through its local edge i this step

@@ -50,6 +50,11 @@ class CellStates {
     const int l = local(c);
     return l >= 0 ? solver_->slope(l) : chute_.local(mesh_.centroid_x[c]);
   }
+  // the cell's geometry (an owned cell's from the solver's mesh: a distributed rank but the root
+  // holds no other)
+  double area(int c) const { return geometry(c, &Mesh::area); }
+  double centroid_x(int c) const { return geometry(c, &Mesh::centroid_x); }
+  double bed(int c) const { return geometry(c, &Mesh::cell_bed); }
   // the whole mesh's conserved states, cons(v)[c] (distributed: the root's copy)
   const double* cons(int v) const {
     return region_ ? copy_U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells : solver_->cons(v);
@@ -63,6 +68,10 @@ class CellStates {
   }
 
  private:
+  double geometry(int c, std::vector<double> Mesh::*field) const {
+    const int l = local(c);
+    return l >= 0 ? (solver_->mesh().*field)[l] : (mesh_.*field)[c];
+  }
   const Mesh& mesh_;
   const ChuteProfile& chute_;
   const Solver<Model>* solver_ = nullptr;
@@ -105,16 +114,9 @@ class FieldRecorder {
                                                     "arrival_time"};
 
   FieldRecorder(const CellStates<Model>& s, const ChuteProfile& chute, const Scene& scene)
-      : s_(s), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0),
+      : s_(s), chute_(chute), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0),
         maps_(static_cast<std::size_t>(n_maps) * s.n_cells(), 0.0) {
     std::fill(maps_.begin() + 3 * static_cast<std::size_t>(s.n_cells()), maps_.end(), -1.0);  // not reached
-    if (scene_.physical_frame) {  // per cell: the downslope direction's (x, z) in the physical frame
-      downslope_.resize(2 * static_cast<std::size_t>(s.n_cells()));
-      for (int c = 0; c < s.n_cells(); ++c) {
-        const auto d = chute.downslope(s.mesh().centroid_x[c]);
-        downslope_[2 * c] = d[0], downslope_[2 * c + 1] = d[2];
-      }
-    }
   }
 
   // every cell's peaks (cells: only these, a distributed rank's own)
@@ -183,7 +185,6 @@ class FieldRecorder {
   // memory costs a page fault per 4 KiB here, more than filling it). With `cells` (a distributed
   // rank's piece), those cells' values in their order (VtuWriter's piece).
   const std::vector<CellField>& fields(const std::vector<int>* cells = nullptr) const {
-    const Mesh& m = s_.mesh();
     std::vector<CellField>& f = cells ? piece_fields_ : fields_;
     const int count = cells ? static_cast<int>(cells->size()) : s_.n_cells();
     if (f.empty() || f[0].values.size() != static_cast<std::size_t>(count)) {
@@ -205,13 +206,14 @@ class FieldRecorder {
       h[k] = P[0];
       double* u = vel + 3 * static_cast<std::size_t>(k);
       if (scene_.physical_frame) {  // u e_downslope + v e_y
-        u[0] = P[1] * downslope_[2 * c], u[1] = P[2], u[2] = P[1] * downslope_[2 * c + 1];
+        const auto downslope = chute_.downslope(s_.centroid_x(c));
+        u[0] = P[1] * downslope[0], u[1] = P[2], u[2] = P[1] * downslope[2];
       } else {
         u[0] = P[1], u[1] = P[2], u[2] = 0.0;
       }
       speed[k] = sp;
-      bed[k] = m.cell_bed[c];
-      surface[k] = m.cell_bed[c] + P[0];
+      bed[k] = s_.bed(c);
+      surface[k] = bed[k] + P[0];
       rest[k] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
       h_max[k] = h_max_[c];
       speed_max[k] = speed_max_[c];
@@ -226,10 +228,10 @@ class FieldRecorder {
 
  private:
   const CellStates<Model>& s_;
+  const ChuteProfile& chute_;
   const Scene& scene_;
   std::vector<double> h_max_, speed_max_;
   std::vector<double> maps_;  // n_maps arrays of n_cells
-  std::vector<double> downslope_;
   // fields(): h, velocity, speed, bed, surface, at_rest, h_max, speed_max, the model's; of every
   // cell, and of a piece's cells
   mutable std::vector<CellField> fields_, piece_fields_;

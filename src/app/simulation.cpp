@@ -14,6 +14,7 @@
 #include <memory>
 #include <unistd.h>
 
+#include "common/bytes.hpp"
 #include "common/error.hpp"
 #include "common/interrupt.hpp"
 #include "io/checkpoint.hpp"
@@ -30,20 +31,77 @@ namespace {
 
 using namespace run_detail;
 
+// f's exception as a kind (0 none, 1 InputError, 2 RunFailure, 3 any other) and its text
+template <class F>
+int run_caught(F&& f, std::string& what) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return what = e.what(), 1;
+  } catch (const RunFailure& e) {
+    return what = e.what(), 2;
+  } catch (const std::exception& e) {
+    return what = e.what(), 3;
+  }
+  return 0;
+}
+// throws again what run_caught caught, sent as its kind's digit and its text
+[[noreturn]] void rethrow(const std::string& sent) {
+  if (sent[0] == '1') throw InputError(sent.substr(1));
+  if (sent[0] == '2') throw RunFailure(sent.substr(1));
+  throw std::runtime_error(sent.substr(1));
+}
+
+// Distributed (docs/distributed.md): the scene's mesh read (or meshed) by the root, which sends
+// each rank its region later; every other rank holds its outline (counts and names). hash: the
+// root's scene_hash. What the root's reading throws, every rank throws.
+Mesh shared_mesh(const Scene& sc, std::uint64_t& hash) {
+  Mesh mesh;
+  std::string what, outline;
+  if (Ranks::root()) {
+    const int kind = run_caught([&] { mesh = load_scene_mesh(sc); }, what);
+    if (kind == 0) {
+      hash = scene_hash(sc, mesh);
+      ByteWriter out;
+      out.put(mesh.n_cells), out.put(mesh.n_edges), out.put(hash), out.put(mesh.source);
+      out.put(mesh.boundary_names), out.put(mesh.region_names);
+      outline = "0" + out.bytes();
+    } else {
+      outline = std::to_string(kind) + what;
+    }
+  }
+  outline = Ranks::broadcast(outline, 0);
+  if (outline[0] != '0') rethrow(outline);
+  if (Ranks::root()) return mesh;
+  const std::string bytes = outline.substr(1);
+  ByteReader in(bytes);
+  in.get(mesh.n_cells), in.get(mesh.n_edges), in.get(hash), in.get(mesh.source);
+  in.get(mesh.boundary_names), in.get(mesh.region_names);
+  mesh.outline_only = true;
+  return mesh;
+}
+
 template <class Model>
 class Run {
  public:
-  Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, const Model& model, std::vector<BoundaryCondition> bcs)
+  // mesh: the whole mesh (distributed: its outline but on the root); hash: scene_hash's
+  Run(const Scene& sc, const RunOptions& opt, const Mesh& mesh, std::uint64_t hash, const Model& model,
+      std::vector<BoundaryCondition> bcs)
       : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), model_(model), conditions_(std::move(bcs)),
         states_(mesh, chute_), loads_(states_, chute_), recorder_(states_, chute_, sc),
-        schedule_(output_schedule(sc)), hash_(scene_hash(sc, mesh)) {}
+        schedule_(output_schedule(sc)), hash_(hash) {}
 
   RunSummary execute() {
     const auto wall_start = std::chrono::steady_clock::now();
     if (Ranks::size() > 1 && sc_.numerics.time_levels > 1)
       throw InputError(sc_.file, "numerics.time_levels",
                        "local time steps run on one rank (expected 1 for a run on " + std::to_string(Ranks::size()) + " ranks)");
-    if (sc_.gate) find_gate();
+    if (sc_.gate) on_root([&] { find_gate(); });
+    locate_probes();
+    if (dist_) {  // the obstacles the root found, to the others
+      const std::string obstacles = Ranks::broadcast(root_ ? loads_.outline() : std::string(), 0);
+      if (!root_) loads_.set_outline(obstacles);
+    }
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
     base_ = (std::filesystem::path(dir_) / sc_.name).string();
     Checkpoint restart;
@@ -57,13 +115,13 @@ class Run {
     // partitions follow the flow; static, by their cells (the whole run's best guess: the
     // starting material's weights leave one rank the chute the flow runs onto)
     if (!dist_) build_solver(mesh_, std::move(conditions_));
-    else partition(opt_.repartition_imbalance > 0.0 ? material_weights(resumed ? &restart.state : nullptr) : std::vector<int>{});
+    else if (root_ && opt_.repartition_imbalance > 0.0) partition(material_weights(resumed ? &restart.state : nullptr));
+    else partition({});  // (the weights are the root's)
     set_initial_state(*solver_, sc_.initial);
     const double mass0 = initial_mass();
     if (!(mass0 > 0.0))
       throw InputError(sc_.file, "[initial]", "the initial state puts no material on the mesh " + sc_.mesh_file +
                                                  " (is the release outside the chute?)");
-    locate_probes();
     if (!loads_.empty() && !(model_.force_density() > 0.0))
       throw InputError(sc_.file, "[model] bulk_density",
                        "missing: the mesh " + sc_.mesh_file + " has obstacles (" + loads_.names() +
@@ -139,13 +197,16 @@ class Run {
         sum_.check_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
         sum_.output_seconds += std::chrono::duration<double>(t2 - t1).count();
         // after the step's outputs and loads (which read the budgets of the old owners' cells)
+        // (and once the imbalance has cost, since the last partition, what a repartition costs)
         if (dist_ && opt_.repartition_imbalance > 0.0 && imbalance_ > opt_.repartition_imbalance &&
-            solver_->steps - last_repartition_ >= opt_.repartition_steps) {
+            solver_->steps - last_repartition_ >= opt_.repartition_steps &&
+            imbalance_cost_ >= repartition_cell_steps * mesh_.n_cells) {
           const auto r0 = std::chrono::steady_clock::now();
           repartition(flow_weights());
           last_repartition_ = solver_->steps;
           ++sum_.repartitions;
           sum_.repartition_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+          imbalance_cost_ = 0.0;
         }
         progress.update(solver_->time, solver_->steps, next == schedule_.size());
       }
@@ -226,26 +287,6 @@ class Run {
     open_series(resumed);
   }
 
-  // f's exception as a kind (0 none, 1 InputError, 2 RunFailure, 3 any other) and its text
-  template <class F>
-  static int run_caught(F&& f, std::string& what) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return what = e.what(), 1;
-    } catch (const RunFailure& e) {
-      return what = e.what(), 2;
-    } catch (const std::exception& e) {
-      return what = e.what(), 3;
-    }
-    return 0;
-  }
-  // throws again what run_caught caught, sent as its kind's digit and its text
-  [[noreturn]] static void rethrow(const std::string& sent) {
-    if (sent[0] == '1') throw InputError(sent.substr(1));
-    if (sent[0] == '2') throw RunFailure(sent.substr(1));
-    throw std::runtime_error(sent.substr(1));
-  }
   // f on the root only (it writes the files); what it throws, every rank throws, so that no
   // rank waits for another. Serial: f.
   template <class F>
@@ -350,41 +391,36 @@ class Run {
     }
   }
 
-  // [gate]: the interior edges whose two nodes lie on x = gate_x (in the whole mesh's numbers)
-  void find_gate() {
+  // [gate]: the interior edges of a mesh whose two nodes lie on x = gate_x
+  std::vector<int> gate_edges(const Mesh& mesh) const {
     const double tolerance = 1e-9 * std::max(1.0, std::abs(sc_.gate_x));
-    for (int e = 0; e < mesh_.n_edges; ++e) {
-      const auto [a, b] = mesh_.edge_nodes[e];
-      if (!mesh_.is_boundary(e) && std::abs(mesh_.node_x[a] - sc_.gate_x) <= tolerance &&
-          std::abs(mesh_.node_x[b] - sc_.gate_x) <= tolerance)
-        gate_edges_.push_back(e);
+    std::vector<int> edges;
+    for (int e = 0; e < mesh.n_edges; ++e) {
+      const auto [a, b] = mesh.edge_nodes[e];
+      if (!mesh.is_boundary(e) && std::abs(mesh.node_x[a] - sc_.gate_x) <= tolerance &&
+          std::abs(mesh.node_x[b] - sc_.gate_x) <= tolerance)
+        edges.push_back(e);
     }
-    if (gate_edges_.empty()) {
-      std::ostringstream s;
-      s << "no interior edge of the mesh " << sc_.mesh_file << " lies on x = " << sc_.gate_x
-        << " (expected the x of a line of mesh nodes across the flow, e.g. 0 for geo/flume_strip.geo)";
-      throw InputError(sc_.file, "[gate] x", s.str());
-    }
+    return edges;
+  }
+  // the gate on the whole mesh (the root's, distributed)
+  void find_gate() const {
+    if (!gate_edges(mesh_).empty()) return;
+    std::ostringstream s;
+    s << "no interior edge of the mesh " << sc_.mesh_file << " lies on x = " << sc_.gate_x
+      << " (expected the x of a line of mesh nodes across the flow, e.g. 0 for geo/flume_strip.geo)";
+    throw InputError(sc_.file, "[gate] x", s.str());
   }
 
-  // The solver on `mesh` (the whole mesh, or a rank's region: partition), and what reads it: the
-  // cells' states, the loads' budgets, the gate's edges (those inside the region).
+  // The solver on `mesh` (the whole mesh, or a rank's region: take_region), and what reads it:
+  // the cells' states, the loads' budgets, the gate (its edges in the solver's mesh: a region's
+  // are the whole mesh's inside it, in their order).
   void build_solver(const Mesh& mesh, std::vector<BoundaryCondition> conditions) {
     solver_ = std::make_unique<Solver<Model>>(mesh, chute_, model_, sc_.numerics, std::move(conditions));
     const LocalRegion* region = dist_ ? region_.get() : nullptr;
     states_.attach(*solver_, region);
     loads_.attach(*solver_, region);
-    if (gate_edges_.empty()) return;
-    std::vector<int> edges = gate_edges_;
-    if (dist_) {
-      std::vector<int> local(mesh_.n_edges, -1);
-      for (int e = 0; e < mesh.n_edges; ++e)
-        if (!mesh.is_boundary(e)) local[region_->part.edge[e]] = e;
-      edges.clear();
-      for (const int e : gate_edges_)
-        if (local[e] >= 0) edges.push_back(local[e]);
-    }
-    solver_->set_gate(std::move(edges), sc_.gate_opening_time);
+    if (sc_.gate) solver_->set_gate(gate_edges(mesh), sc_.gate_opening_time);
   }
 
   // The initial state's mass (distributed: the root's sum over its gathered copy, every rank's)
@@ -405,16 +441,25 @@ class Run {
     gathered_ = false;
   }
 
+  // the probes' cells in the whole mesh (distributed: the root's, sent to every rank)
   void locate_probes() {
-    for (const auto& p : sc_.probes) {
-      const int c = locate(mesh_, p.x, p.y);
-      if (c < 0) {
-        std::ostringstream s;
-        s << "probe \"" << p.name << "\" at (" << p.x << ", " << p.y << ") lies outside the mesh " << sc_.mesh_file;
-        throw InputError(sc_.file, "[output] probes", s.str());
+    on_root([&] {
+      for (const auto& p : sc_.probes) {
+        const int c = locate(mesh_, p.x, p.y);
+        if (c < 0) {
+          std::ostringstream s;
+          s << "probe \"" << p.name << "\" at (" << p.x << ", " << p.y << ") lies outside the mesh " << sc_.mesh_file;
+          throw InputError(sc_.file, "[output] probes", s.str());
+        }
+        probe_cells_.push_back(c);
       }
-      probe_cells_.push_back(c);
-    }
+    });
+    if (!dist_ || sc_.probes.empty()) return;
+    ByteWriter out;
+    out.put(probe_cells_);
+    const std::string cells = Ranks::broadcast(root_ ? out.bytes() : std::string(), 0);
+    ByteReader in(cells);
+    in.get(probe_cells_);
   }
 
   // Diagnostics and probes: whole rows, one write each (a killed run or a full disk leaves whole rows).
@@ -472,6 +517,7 @@ class Run {
     const int nb = static_cast<int>(blocks.size()), n = mesh_.n_cells;
     const LocalRegion* region = dist_ ? region_.get() : nullptr;
     const double *mass = solver_->cons(0), *solid = solver_->cons(solid_component);
+    const Mesh& local_mesh = solver_->mesh();
     block_stats_.assign(nb, Stats{});
     int first_too_fast = n;
 #pragma omp parallel for schedule(static) reduction(min : first_too_fast)
@@ -482,20 +528,23 @@ class Run {
         double P[Model::n_prim];
         solver_->primitive(l, P);
         const double speed = speed_of(P);
-        add(st, c, mass[l], solid[l], P, speed);
+        add(st, local_mesh, l, mass[l], solid[l], P, speed);
         if (speed > sc_.numerics.max_speed) first_too_fast = std::min(first_too_fast, c);
       }
       block_stats_[k] = st;
     }
     if (dist_) first_too_fast = agree_on_step(dt, first_too_fast);
     if (first_too_fast < n) {
-      const int c = first_too_fast;
-      double P[Model::n_prim] = {};
-      if (states_.local(c) >= 0) solver_->primitive(states_.local(c), P);  // (distributed: the owner's message is sent)
+      const int c = first_too_fast, l = states_.local(c);
+      double P[Model::n_prim] = {}, x = 0.0, y = 0.0;
+      if (l >= 0) {  // (distributed: the owner's message is sent)
+        solver_->primitive(l, P);
+        x = solver_->mesh().centroid_x[l], y = solver_->mesh().centroid_y[l];
+      }
       solver_->restore_previous();
       std::ostringstream s;
       s << "step " << solver_->steps + 1 << " at t = " << solver_->time << " s: cell " << c << " at (x, y) = ("
-        << mesh_.centroid_x[c] << ", " << mesh_.centroid_y[c] << ") reached the speed " << speed_of(P) << " m/s (h = " << P[0]
+        << x << ", " << y << ") reached the speed " << speed_of(P) << " m/s (h = " << P[0]
         << " m) above numerics.max_speed = " << sc_.numerics.max_speed << " m/s; state restored to the last good step";
       throw RunFailure(dist_ ? Ranks::broadcast(s.str(), decomposition_.owner_of_cell(c)) : s.str());
     }
@@ -554,6 +603,7 @@ class Run {
     }
     active_total_ = static_cast<long>(total);
     imbalance_ = busiest * ranks / std::max(1.0, total);
+    imbalance_cost_ += busiest - total / ranks;  // the busiest rank's cells past a balanced share
     busiest_active_steps_ += busiest;
     owned_active_steps_ += total;
     return static_cast<int>(agreed_[1]);
@@ -642,20 +692,39 @@ class Run {
     }
   }
 
-  // Distributed: this rank's part of the mesh, the blocks weighted (empty: by their cells), and
-  // its solver on its region alone (build_region)
-  void partition(const std::vector<int>& block_weights) {
-    decomposition_ = decompose(mesh_, Ranks::size(), Ranks::rank(), tableau_of(sc_.numerics.time_integrator).stages, block_weights);
-    build_region();
+  // Distributed: the root partitions the blocks (by these weights, empty: by their cells; with
+  // previous_owner, a repartition's, the parts keep as many of their ranks' blocks as they can)
+  // and sends each rank its region (local_region), one at a time; this rank's region.
+  std::unique_ptr<LocalRegion> distribute(const std::vector<int>& block_weights, const std::vector<int>& previous_owner) {
+    const int ranks = Ranks::size(), stages = tableau_of(sc_.numerics.time_integrator).stages;
+    std::vector<int> owner;
+    on_root([&] {
+      owner = partition_blocks(mesh_, ranks, block_weights);
+      if (!previous_owner.empty()) owner = relabel_parts(owner, previous_owner, ranks);
+    });
+    auto region_of = [&](int r) { return local_region(mesh_, decomposition_of(mesh_, owner, ranks, r, stages)); };
+    std::string message;  // (not kept: a rank's memory is what a run's size is limited by)
+    Ranks::distribute([&](int r, std::string& bytes) { region_bytes(region_of(r), bytes); }, message);
+    return std::make_unique<LocalRegion>(root_ ? region_of(0) : region_from_bytes(message));
   }
-  void build_region() {
+  // The first partition (the weights: the root's)
+  void partition(const std::vector<int>& block_weights) { take_region(distribute(block_weights, {})); }
+  // This rank's region, and its solver on it: what the run keeps of the decomposition (the
+  // blocks' owners, the owned cells in the whole mesh's numbers), the exchanges, the cells the
+  // root gathers from each rank
+  void take_region(std::unique_ptr<LocalRegion> region) {
     piece_vtu_.reset();  // its cells were the last partition's
-    region_ = std::make_unique<LocalRegion>(local_region(mesh_, decomposition_));
+    region_ = std::move(region);
+    const Decomposition& local = region_->decomposition;
+    decomposition_ = Decomposition{};
+    decomposition_.rank = local.rank, decomposition_.ranks = local.ranks, decomposition_.halo_depth = local.halo_depth;
+    decomposition_.block_owner = local.block_owner;
+    for (const int l : local.owned_cells) decomposition_.owned_cells.push_back(local.global_cell[l]);
     std::vector<BoundaryCondition> conditions = conditions_;
     conditions.push_back(BoundaryCondition{});  // the cut edges: walls (no owned cell reads across them)
     build_solver(region_->part.mesh, std::move(conditions));
-    exchange_ = Ranks::exchange(region_->decomposition);
-    solver_->set_decomposition(region_->decomposition, *exchange_);
+    exchange_ = Ranks::exchange(local);
+    solver_->set_decomposition(local, *exchange_);
     owned_by_.assign(root_ ? Ranks::size() : 0, {});
     if (root_)
       for (int c = 0; c < mesh_.n_cells; ++c) owned_by_[decomposition_.owner_of_cell(c)].push_back(c);
@@ -690,22 +759,24 @@ class Run {
   // that change hands. The old solver goes before the new one is built: a rank holds one.
   // The results do not depend on the partition: the same bits.
   void repartition(const std::vector<int>& weights) {
-    const int ranks = Ranks::size(), me = Ranks::rank(), n = mesh_.n_cells;
-    Decomposition next = decompose(mesh_, ranks, me, tableau_of(sc_.numerics.time_integrator).stages, weights,
-                                   decomposition_.block_owner);
+    const int ranks = Ranks::size(), me = Ranks::rank();
+    std::unique_ptr<LocalRegion> next = distribute(weights, decomposition_.block_owner);
     // the new region's cells: this rank's own, their states kept; the others asked of their old
-    // owners, and the answers
+    // owners, and the answers (each with its index in the new region)
     std::vector<std::vector<double>> wanted(ranks), asked, answers(ranks), answered;
-    std::vector<int> own;
-    for (int c = 0; c < n; ++c)
-      if (next.region[c]) {
-        const int q = decomposition_.owner_of_cell(c);
-        if (q == me) own.push_back(c);
-        else wanted[q].push_back(c);
+    std::vector<std::vector<int>> wanted_at(ranks);
+    std::vector<int> own_at;
+    std::vector<double> kept;
+    for (int l = 0; l < next->part.mesh.n_cells; ++l) {
+      const int c = next->part.cell[l], q = decomposition_.owner_of_cell(c);
+      if (q == me) {
+        own_at.push_back(l);
+        for (int v = 0; v < Model::n_cons; ++v) kept.push_back(solver_->cons(v)[region_->owned_local(c)]);
+      } else {
+        wanted[q].push_back(c);
+        wanted_at[q].push_back(l);
       }
-    std::vector<double> kept(own.size() * Model::n_cons);
-    for (std::size_t k = 0; k < own.size(); ++k)
-      for (int v = 0; v < Model::n_cons; ++v) kept[k * Model::n_cons + v] = solver_->cons(v)[region_->owned_local(own[k])];
+    }
     Ranks::all_to_all(wanted, asked);
     for (int r = 0; r < ranks; ++r) {
       answers[r].resize(asked[r].size() * cell_width);
@@ -728,25 +799,20 @@ class Run {
     solver_.reset();
     exchange_.reset();
     region_.reset();
-    decomposition_ = std::move(next);
-    build_region();
+    take_region(std::move(next));
     Solver<Model>& now = *solver_;
     now.time = time, now.steps = steps, now.cell_steps = cell_steps;
     now.boundary_outflow = boundary_outflow, now.fraction_source = fraction_source;
     now.last_dt = last_dt, now.last_outflow = last_outflow, now.last_source = last_source;
     now.active_cell_steps = active_cell_steps, now.local_retakes = local_retakes;
     now.times = times;
-    std::vector<int> local(n, -1);
-    for (int l = 0; l < now.n_cells(); ++l) local[region_->part.cell[l]] = l;
-    for (std::size_t k = 0; k < own.size(); ++k)
-      for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[local[own[k]]] = kept[k * Model::n_cons + v];
+    for (std::size_t k = 0; k < own_at.size(); ++k)
+      for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[own_at[k]] = kept[k * Model::n_cons + v];
     for (int q = 0; q < ranks; ++q) {
       const double* in = answered[q].data();
-      for (const double cell : wanted[q]) {
-        const int c = static_cast<int>(cell);
-        for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[local[c]] = in[v];
-        recorder_.set_peaks(c, in + Model::n_cons + Model::n_prim);
-        in += cell_width;
+      for (std::size_t k = 0; k < wanted[q].size(); ++k, in += cell_width) {
+        for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[wanted_at[q][k]] = in[v];
+        recorder_.set_peaks(static_cast<int>(wanted[q][k]), in + Model::n_cons + Model::n_prim);
       }
     }
   }
@@ -754,14 +820,14 @@ class Run {
     double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
   };
   std::vector<Stats> block_stats_;
-  // cell c (whole mesh) with its first conserved quantity, its transported one (or the first) and primitives
-  void add(Stats& st, int c, double mass, double solid, const double* P, double speed) const {
-    const double a = mesh_.area[c];
+  // cell l of mesh m with its first conserved quantity, its transported one (or the first) and primitives
+  void add(Stats& st, const Mesh& m, int l, double mass, double solid, const double* P, double speed) const {
+    const double a = m.area[l];
     st.mass += mass * a;
     st.solid += solid * a;
     st.ke += 0.5 * model_.mass_of_prim(P) * speed * speed * a;
     if (P[0] > 0) st.vmax = std::max(st.vmax, speed);
-    if (P[0] > sc_.front_depth) st.front = std::max(st.front, mesh_.centroid_x[c]);
+    if (P[0] > sc_.front_depth) st.front = std::max(st.front, m.centroid_x[l]);
   }
   static constexpr int solid_component = Model::fraction_component >= 0 ? Model::fraction_component : 0;
   // every cell's (distributed: the root's, from its gathered copy)
@@ -771,7 +837,7 @@ class Run {
     for (int c = 0; c < mesh_.n_cells; ++c) {
       double P[Model::n_prim];
       states_.primitive(c, P);
-      add(step_stats_, c, mass[c], solid[c], P, speed_of(P));
+      add(step_stats_, mesh_, c, mass[c], solid[c], P, speed_of(P));
     }
     return step_stats_;
   }
@@ -810,7 +876,8 @@ class Run {
     on_every_rank([&] {
       writing_ = true;  // stays true when a write throws
       if (!piece_vtu_)
-        piece_vtu_ = std::make_unique<VtuWriter>(mesh_, chute_, sc_.physical_frame, &decomposition_.owned_cells);
+        piece_vtu_ = std::make_unique<VtuWriter>(region_->part.mesh, chute_, sc_.physical_frame,
+                                                 &region_->decomposition.owned_cells, &decomposition_.owned_cells);
       fields = &recorder_.fields(&decomposition_.owned_cells);
       piece_vtu_->write((dir / piece_name(Ranks::rank())).string(), *fields);
     });
@@ -1005,11 +1072,15 @@ class Run {
   std::unique_ptr<RankExchange> exchange_;
   std::vector<std::vector<int>> owned_by_;  // the root's: each rank's owned cells, ascending
   bool gathered_ = false;                   // the root's copy holds every cell's current state (gather)
-  std::vector<int> gate_edges_;             // the whole mesh's
   long start_cell_steps_ = 0, start_steps_ = 0;  // the solver's counters at the start (or restart)
   long active_total_ = 0;                   // the step's active cells over the ranks
   double imbalance_ = 1.0;                  // the most active cells a rank owns over the mean
   long last_repartition_ = 0;               // the step of the last partition
+  // what a repartition costs, in cell-steps of the busiest rank per cell of the mesh (the root
+  // builds and sends every rank's region; measured: docs/distributed.md, Load balance), and the
+  // cell-steps the busiest rank computed past a balanced share since the last partition
+  static constexpr double repartition_cell_steps = 6.0;
+  double imbalance_cost_ = 0;
   double busiest_active_steps_ = 0, owned_active_steps_ = 0;  // summed over the steps: the busiest rank's, all
   std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
   std::vector<int> owned_blocks_;
@@ -1026,13 +1097,15 @@ RunSummary run_scene(const Scene& sc, const RunOptions& opt) {
 #ifdef _OPENMP
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 #endif
-  // every rank reads (or meshes) the same mesh: gmsh's meshing is deterministic, and the scene's
-  // hash, which includes the mesh, is checked against a checkpoint's on every rank
-  const Mesh mesh = load_scene_mesh(sc);
+  // the mesh (distributed: the root's, the others its outline) and the scene's hash, which
+  // includes the mesh, checked against a checkpoint's on every rank
+  std::uint64_t hash = 0;
+  const Mesh mesh = Ranks::distributed() ? shared_mesh(sc, hash) : load_scene_mesh(sc);
+  if (!Ranks::distributed()) hash = scene_hash(sc, mesh);
   std::vector<BoundaryCondition> bcs = boundary_conditions(sc, mesh);
   RunSummary summary;
   if (!with_model(sc.model, [&]<class Model>() {
-        Run<Model> run(sc, opt, mesh, sc.model_of<Model>(), std::move(bcs));
+        Run<Model> run(sc, opt, mesh, hash, sc.model_of<Model>(), std::move(bcs));
         summary = run.execute();
       }))
     throw InputError(sc.file, "[model] kind", "unknown model \"" + sc.model + "\" (expected one of " + model_names() + ")");

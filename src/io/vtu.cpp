@@ -47,9 +47,10 @@ struct VtuWriter::Grid {
   std::vector<double> xyz, bed;  // per point
 };
 
-VtuWriter::VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical, const std::vector<int>* cells)
+VtuWriter::VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical, const std::vector<int>* cells,
+                     const std::vector<int>* ids)
     : grid_(std::make_unique<Grid>()), n_cells_(mesh.n_cells), piece_(cells != nullptr) {
-  if (piece_) cells_ = *cells;
+  if (piece_) cells_ = *cells, ids_ = ids ? *ids : *cells;
   const int count = piece_ ? static_cast<int>(cells_.size()) : mesh.n_cells;
   auto cell = [&](int k) { return piece_ ? cells_[k] : k; };
   // the nodes the cells use, in the mesh's order (all of them for the whole mesh), and each
@@ -115,7 +116,7 @@ void VtuWriter::write(const std::string& path, const std::vector<CellField>& fie
     vtkNew<vtkTypeInt64Array> ids;
     ids->SetName("cell_id");
     ids->SetNumberOfTuples(static_cast<vtkIdType>(cells_.size()));
-    for (std::size_t k = 0; k < cells_.size(); ++k) ids->SetValue(static_cast<vtkIdType>(k), cells_[k]);
+    for (std::size_t k = 0; k < ids_.size(); ++k) ids->SetValue(static_cast<vtkIdType>(k), ids_[k]);
     data->AddArray(ids);
   }
   const std::string tmp = path + ".part";

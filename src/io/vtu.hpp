@@ -23,10 +23,12 @@ struct CellField {
 // are built once per writer; each file adds only its fields.
 // With `cells`, a piece (a distributed rank's, docs/distributed.md): only those cells (and the
 // nodes they use), each field's values those cells' in their order, and the cells' indices in
-// the whole mesh as the integer cell field "cell_id".
+// the whole mesh as the integer cell field "cell_id" (ids, where the mesh is a region's: its
+// cells' numbers in the whole mesh; else the cells).
 class VtuWriter {
  public:
-  VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical, const std::vector<int>* cells = nullptr);
+  VtuWriter(const Mesh& mesh, const ChuteProfile& chute, bool physical, const std::vector<int>* cells = nullptr,
+            const std::vector<int>* ids = nullptr);
   ~VtuWriter();
   void write(const std::string& path, const std::vector<CellField>& fields) const;
 
@@ -35,7 +37,7 @@ class VtuWriter {
   std::unique_ptr<Grid> grid_;
   int n_cells_;                 // the whole mesh's
   bool piece_ = false;
-  std::vector<int> cells_;      // a piece's
+  std::vector<int> cells_, ids_;  // a piece's: its cells, their numbers in the whole mesh
 };
 
 // The .pvtu that makes pieces written with these fields one dataset for ParaView (pieces: their

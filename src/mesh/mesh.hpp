@@ -45,6 +45,10 @@ struct Mesh {
   std::vector<int> cell_region;
   std::vector<std::string> region_names;
 
+  // a distributed rank's view of a mesh the root holds (app/simulation.cpp): its counts and
+  // names, no arrays
+  bool outline_only = false;
+
   double total_area() const;
   bool is_boundary(int e) const { return edge_cells[e][1] < 0; }
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 #ifdef GRANFV_MPI
@@ -109,6 +110,25 @@ std::string Ranks::broadcast(const std::string& text, int from) {
   MPI_Bcast(out.data(), static_cast<int>(length), MPI_CHAR, from, MPI_COMM_WORLD);
   return out;
 }
+void Ranks::distribute(const std::function<void(int, std::string&)>& part, std::string& bytes) {
+  if (!started) return;
+  if (world_rank != 0) {
+    MPI_Status status;
+    MPI_Probe(0, 0, MPI_COMM_WORLD, &status);
+    int length = 0;
+    MPI_Get_count(&status, MPI_CHAR, &length);
+    bytes.resize(static_cast<std::size_t>(length));
+    MPI_Recv(bytes.data(), length, MPI_CHAR, 0, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return;
+  }
+  for (int r = 1; r < world_size; ++r) {  // one part at a time, in one buffer
+    part(r, bytes);
+    if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw std::runtime_error("Ranks::distribute: a part of " + std::to_string(bytes.size()) +
+                               " bytes, more than one message holds");
+    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, r, 0, MPI_COMM_WORLD);
+  }
+}
 void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
   if (!started) {
     all.values = mine;
@@ -174,6 +194,7 @@ long Ranks::min(long x) { return x; }
 int Ranks::max(int x) { return x; }
 long Ranks::sum(long x) { return x; }
 std::string Ranks::broadcast(const std::string& text, int) { return text; }
+void Ranks::distribute(const std::function<void(int, std::string&)>&, std::string&) {}
 void Ranks::gather(const std::vector<double>& mine, Gathered& all) {
   all.values = mine;
   all.offsets = {0, static_cast<int>(mine.size())};

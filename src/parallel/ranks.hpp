@@ -2,6 +2,7 @@
 // (a build without MPI, or a run not started by mpirun). Collective calls: every rank makes the
 // same ones in the same order.
 #pragma once
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ class Ranks {
   static void min(std::vector<double>& values);
   // from's text, on every rank (one message where it is empty)
   static std::string broadcast(const std::string& text, int from);
+  // On the root, part(r, bytes) for every other rank r, sent to r, one after another; on the
+  // others, their part into bytes (in both, bytes' memory is used again)
+  static void distribute(const std::function<void(int, std::string&)>& part, std::string& bytes);
   // Every rank's values, in rank order, on the root (empty elsewhere): rank r's are
   // values[offsets[r] .. offsets[r + 1]). Kept by the caller: its memory is reused.
   struct Gathered {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/bytes.hpp"
 #include "mesh/partition.hpp"
 #include "solver/active_set.hpp"
 
@@ -94,12 +95,17 @@ std::vector<int> rings_from(const Mesh& mesh, const std::vector<int>& seeds, int
 
 Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights,
                         const std::vector<int>& previous_owner) {
+  std::vector<int> owner = partition_blocks(mesh, ranks, block_weights);
+  if (!previous_owner.empty()) owner = relabel_parts(owner, previous_owner, ranks);
+  return decomposition_of(mesh, std::move(owner), ranks, rank, stages);
+}
+
+Decomposition decomposition_of(const Mesh& mesh, std::vector<int> block_owner, int ranks, int rank, int stages) {
   Decomposition d;
   d.rank = rank;
   d.ranks = ranks;
   d.halo_depth = halo_depth_for(stages);
-  d.block_owner = partition_blocks(mesh, ranks, block_weights);
-  if (!previous_owner.empty()) d.block_owner = relabel_parts(d.block_owner, previous_owner, ranks);
+  d.block_owner = std::move(block_owner);
   const int n = mesh.n_cells;
   std::vector<int> ring(n, -1);
   for (int c = 0; c < n; ++c)
@@ -179,6 +185,51 @@ LocalRegion local_region(const Mesh& mesh, const Decomposition& whole) {
   for (const int c : whole.owned_cells)
     if (c % B == 0) r.owned_block_first[c / B] = local[c];
   return r;
+}
+
+namespace {
+
+// a mesh's, a decomposition's and a region's fields, in one order for both directions
+template <class Io>
+void mesh_fields(Io& io, Mesh& m) {
+  io(m.source), io(m.node_x), io(m.node_y), io(m.node_b), io(m.n_cells), io(m.cell_nodes), io(m.cell_edges);
+  io(m.cell_neighbors), io(m.area), io(m.centroid_x), io(m.centroid_y), io(m.inradius), io(m.cell_bed);
+  io(m.cell_bed_gradient), io(m.n_edges), io(m.edge_cells), io(m.edge_nodes), io(m.edge_length), io(m.edge_nx);
+  io(m.edge_ny), io(m.edge_boundary), io(m.boundary_names), io(m.cell_region), io(m.region_names);
+}
+template <class Io>
+void region_fields(Io& io, LocalRegion& r) {
+  mesh_fields(io, r.part.mesh);
+  io(r.part.cell), io(r.part.edge), io(r.owned_block_first);
+  Decomposition& d = r.decomposition;
+  io(d.rank), io(d.ranks), io(d.halo_depth), io(d.block_owner), io(d.owned), io(d.region), io(d.seedable);
+  io(d.beside_received), io(d.owned_cells), io(d.region_numbers), io(d.global_cell), io(d.boundary_slot);
+  io(d.whole_boundary_edges);
+  std::uint64_t peers = d.peers.size();
+  io(peers);
+  d.peers.resize(peers);
+  for (auto& p : d.peers) io(p.rank), io(p.send), io(p.recv);
+}
+
+}  // namespace
+
+void region_bytes(const LocalRegion& region, std::string& bytes) {
+  LocalRegion& fields = const_cast<LocalRegion&>(region);  // (only read)
+  ByteWriter count(ByteWriter::Counting{});
+  auto counted = [&](const auto& x) { count.put(x); };
+  region_fields(counted, fields);
+  ByteWriter out(bytes);
+  bytes.reserve(count.length());
+  auto put = [&](const auto& x) { out.put(x); };
+  region_fields(put, fields);
+}
+
+LocalRegion region_from_bytes(const std::string& bytes) {
+  ByteReader in(bytes);
+  LocalRegion region;
+  auto get = [&](auto& x) { in.get(x); };
+  region_fields(get, region);
+  return region;
 }
 
 }  // namespace granfv

@@ -6,6 +6,7 @@
 // Whole blocks per rank: every reduction the serial run makes block by block (the diagnostics'
 // sums) is then one rank's, with the serial bits, and summed over the blocks in their order.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -55,6 +56,9 @@ inline int seed_depth_for(int stages) { return 3 + stages; }
 Decomposition decompose(const Mesh& mesh, int ranks, int rank, int stages, const std::vector<int>& block_weights = {},
                         const std::vector<int>& previous_owner = {});
 
+// Rank `rank`'s part of the partition block_owner (decompose's second part).
+Decomposition decomposition_of(const Mesh& mesh, std::vector<int> block_owner, int ranks, int rank, int stages);
+
 // The parts of owner renumbered to overlap previous most: the pairs (new part, old rank) by
 // the blocks they share, most first, each part and rank matched once (greedy); a part without
 // a match takes the lowest rank left. The same on every rank.
@@ -78,6 +82,10 @@ struct LocalRegion {
   }
 };
 LocalRegion local_region(const Mesh& mesh, const Decomposition& whole);
+// A region as one message (into bytes, its memory kept), and back (a distributed run's root
+// sends each rank its own)
+void region_bytes(const LocalRegion& region, std::string& bytes);
+LocalRegion region_from_bytes(const std::string& bytes);
 
 // The owner of every block (the first part of decompose(): the same on every rank).
 std::vector<int> partition_blocks(const Mesh& mesh, int ranks, const std::vector<int>& block_weights = {});

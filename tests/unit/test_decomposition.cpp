@@ -186,3 +186,51 @@ TEST(Decomposition, ARegionsOwnMeshCarriesItsMarksPeersAndTheWholeMeshsBoundaryP
     EXPECT_EQ(kept, in_region);
   }
 }
+
+TEST(Decomposition, ARegionSentAsBytesArrivesWhole) {
+  // region_bytes / region_from_bytes: what the root sends each rank of a distributed run
+  const Mesh m = test::rectangle(0, 2, 0, 1, 0.05);
+  const LocalRegion sent = local_region(m, decompose(m, 3, 1, 2));
+  std::string bytes = "left over";
+  region_bytes(sent, bytes);
+  const LocalRegion got = region_from_bytes(bytes);
+  const Mesh &a = sent.part.mesh, &b = got.part.mesh;
+  EXPECT_EQ(b.source, a.source);
+  EXPECT_EQ(b.n_cells, a.n_cells);
+  EXPECT_EQ(b.n_edges, a.n_edges);
+  EXPECT_EQ(b.node_x, a.node_x);
+  EXPECT_EQ(b.node_b, a.node_b);
+  EXPECT_EQ(b.cell_nodes, a.cell_nodes);
+  EXPECT_EQ(b.cell_neighbors, a.cell_neighbors);
+  EXPECT_EQ(b.cell_bed_gradient, a.cell_bed_gradient);
+  EXPECT_EQ(b.inradius, a.inradius);
+  EXPECT_EQ(b.edge_cells, a.edge_cells);
+  EXPECT_EQ(b.edge_ny, a.edge_ny);
+  EXPECT_EQ(b.edge_boundary, a.edge_boundary);
+  EXPECT_EQ(b.boundary_names, a.boundary_names);
+  EXPECT_EQ(b.region_names, a.region_names);
+  EXPECT_EQ(b.cell_region, a.cell_region);
+  EXPECT_EQ(got.part.cell, sent.part.cell);
+  EXPECT_EQ(got.part.edge, sent.part.edge);
+  EXPECT_EQ(got.owned_block_first, sent.owned_block_first);
+  const Decomposition &d = sent.decomposition, &e = got.decomposition;
+  EXPECT_EQ(e.rank, d.rank);
+  EXPECT_EQ(e.ranks, d.ranks);
+  EXPECT_EQ(e.halo_depth, d.halo_depth);
+  EXPECT_EQ(e.block_owner, d.block_owner);
+  EXPECT_EQ(e.owned, d.owned);
+  EXPECT_EQ(e.seedable, d.seedable);
+  EXPECT_EQ(e.beside_received, d.beside_received);
+  EXPECT_EQ(e.owned_cells, d.owned_cells);
+  EXPECT_TRUE(e.region_numbers);
+  EXPECT_EQ(e.global_cell, d.global_cell);
+  EXPECT_EQ(e.boundary_slot, d.boundary_slot);
+  EXPECT_EQ(e.whole_boundary_edges, d.whole_boundary_edges);
+  ASSERT_EQ(e.peers.size(), d.peers.size());
+  ASSERT_FALSE(d.peers.empty());
+  for (std::size_t p = 0; p < d.peers.size(); ++p) {
+    EXPECT_EQ(e.peers[p].rank, d.peers[p].rank);
+    EXPECT_EQ(e.peers[p].send, d.peers[p].send);
+    EXPECT_EQ(e.peers[p].recv, d.peers[p].recv);
+  }
+}
