@@ -33,7 +33,6 @@ class CellStates {
   const Mesh& mesh() const { return mesh_; }
   int n_cells() const { return mesh_.n_cells; }
   const Model& model() const { return solver_->model(); }
-  const Solver<Model>& solver() const { return *solver_; }
   // cell c's index in the solver, -1 where another rank owns it
   int local(int c) const { return region_ ? region_->owned_local(c) : c; }
   void primitive(int c, double* P) const {
