@@ -312,9 +312,9 @@ template <FlowModel Model>
 std::string Solver<Model>::failure_message(int c, const std::string& what) const {
   std::ostringstream s;
   // (a region's solver names the cell by its number in the whole mesh)
-  const bool local = decomposition_ && decomposition_->region_numbers;
-  s << "step " << steps + 1 << " at t = " << time << " s: cell " << (local ? decomposition_->global_cell[c] : c) << " at (x, y) = (" << mesh_.centroid_x[c] << ", "
-    << mesh_.centroid_y[c] << "): " << what << "; state restored to the last good step";
+  s << "step " << steps + 1 << " at t = " << time << " s: cell " << (decomposition_ ? decomposition_->global_cell[c] : c)
+    << " at (x, y) = (" << mesh_.centroid_x[c] << ", " << mesh_.centroid_y[c] << "): " << what
+    << "; state restored to the last good step";
   return s.str();
 }
 
@@ -483,19 +483,21 @@ template <FlowModel Model>
 void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankExchange& exchange) {
   if (static_cast<int>(decomposition.owned.size()) != mesh_.n_cells)
     throw std::invalid_argument("set_decomposition: a decomposition of another mesh");
+  if (!decomposition.region_numbers)
+    throw std::invalid_argument("set_decomposition: a region's decomposition expected (local_region)");
+  if (decomposition_) throw std::invalid_argument("set_decomposition: once per solver (a repartition builds a new one)");
   if (options_.time_levels > 1) throw std::invalid_argument("set_decomposition: local time steps run on one rank");
   decomposition_ = &decomposition;
   exchange_ = &exchange;
   const auto& owned = decomposition.owned;
   // the step: from the edges of owned cells only (every edge is some rank's); the frozen films'
-  // bound: from owned cells only (from the whole mesh's, kept at the first call: a later call
-  // repartitions)
-  if (all_cfl_radius_.empty()) all_cfl_radius_ = edge_cfl_radius_, all_film_dt_bound_ = film_dt_bound_;
+  // bound: from owned cells only
   for (int e = 0; e < mesh_.n_edges; ++e) {
     const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
-    edge_cfl_radius_[e] = !owned[l] && !(r >= 0 && owned[r]) ? INFINITY : all_cfl_radius_[e];
+    if (!owned[l] && !(r >= 0 && owned[r])) edge_cfl_radius_[e] = INFINITY;
   }
-  for (int c = 0; c < mesh_.n_cells; ++c) film_dt_bound_[c] = owned[c] ? all_film_dt_bound_[c] : INFINITY;
+  for (int c = 0; c < mesh_.n_cells; ++c)
+    if (!owned[c]) film_dt_bound_[c] = INFINITY;
   active_.restrict_seeds(decomposition.seedable);
   seedable_cells_ = static_cast<int>(std::count(decomposition.seedable.begin(), decomposition.seedable.end(), 1));
   all_seedable_live_ = false;
@@ -508,17 +510,16 @@ void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankEx
 
 template <FlowModel Model>
 void Solver<Model>::owned_outflow_parts(double dt) {
-  // each boundary edge's two factors from its cell's owner; +inf on every other rank (in the
-  // whole mesh's list of boundary edges where the solver's mesh is a region's)
+  // each boundary edge's two factors from its cell's owner, in the whole mesh's list of boundary
+  // edges; +inf on every other rank
   const std::size_t nb = boundary_edges_.size();
-  const bool region = decomposition_->region_numbers;
   const std::vector<int>& slot = decomposition_->boundary_slot;
-  outflow_parts_.assign(2 * (region ? decomposition_->whole_boundary_edges : nb), INFINITY);
+  outflow_parts_.assign(2 * static_cast<std::size_t>(decomposition_->whole_boundary_edges), INFINITY);
   for (std::size_t k = 0; k < nb; ++k) {
     const int e = boundary_edges_[k];
     const int c = mesh_.edge_cells[e][0];
     if (!decomposition_->owned[c]) continue;  // (a cut edge's cell is never owned)
-    const std::size_t at = region ? static_cast<std::size_t>(slot[k]) : k;
+    const std::size_t at = static_cast<std::size_t>(slot[k]);
     const bool in = active_.edge_in(e);
     const double H = in ? flux_[static_cast<std::size_t>(e) * NC] : 0.0;
     const double f = options_.draining && H > 0.0 ? drain_[c] : 1.0;

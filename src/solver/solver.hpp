@@ -116,10 +116,9 @@ class Solver {
   // A distributed run (docs/distributed.md): this rank computes its region of the mesh (its
   // owned cells and their ghosts), receives the ghosts' states from their owners at every stage,
   // and takes the step, the choice to unfreeze and any failure over all ranks, so that its owned
-  // cells get the serial run's bits. The solver's mesh is the region's (local_region: the
-  // decomposition in its numbers), or the whole mesh, whose cells outside the region are never
-  // read for an owned cell. Both must outlive the solver (or the next call, which repartitions:
-  // every cell of the new region must then hold its current state).
+  // cells get the serial run's bits. The solver's mesh is the region's, the decomposition in its
+  // numbers (local_region); once per solver (a repartition builds a new one on the new region).
+  // Both must outlive the solver.
   void set_decomposition(const Decomposition& decomposition, RankExchange& exchange);
   const Decomposition* decomposition() const { return decomposition_; }
 
@@ -319,7 +318,6 @@ class Solver {
   // reduction over the ranks: the parts, and any rank's failure (thrown); returns the stage's outflow
   void owned_outflow_parts(double dt);
   double finish_distributed_stage();
-  std::vector<double> all_cfl_radius_, all_film_dt_bound_;  // the whole mesh's (set_decomposition)
   int seedable_cells_ = 0;           // Decomposition::seedable's count
   bool all_seedable_live_ = false;   // the last active set was built with every such cell live
   bool early_reconstructed_ = false; // receive_halo reconstructed the stage's active cells but late_cells_

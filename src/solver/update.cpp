@@ -92,7 +92,7 @@ void Solver<Model>::report_bad_state(const double* U) {
       for (int v = 0; v < NC; ++v) s << (v ? ", " : "") << U[static_cast<std::size_t>(v) * n + c];
       s << ") is " << (U[c] < 0.0 ? "negative in depth" : "not finite");
       if (!exchange_) fail(c, s.str());
-      bad_cell_ = decomposition_->region_numbers ? decomposition_->global_cell[c] : c;  // the whole mesh's number
+      bad_cell_ = decomposition_->global_cell[c];  // the whole mesh's number
       bad_message_ = failure_message(c, s.str());
       return;
     }
