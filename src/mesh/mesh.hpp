@@ -59,9 +59,9 @@ inline bool is_obstacle_name(const std::string& name) { return name == "obstacle
 inline std::string obstacle_label(const std::string& name) { return name == "obstacle" ? name : name.substr(9); }
 
 // The part of a mesh a rank holds in a distributed run (its region: solver/decomposition.hpp,
-// local_region; docs/distributed.md): the cells where keep[c] is 1 in their order, their nodes and edges in
-// theirs, every geometric quantity copied, so that a solver on it computes a kept cell from the
-// same numbers as on the whole mesh. An edge between a kept cell and one left out becomes a
+// local_region; docs/distributed.md): the cells where keep[c] is 1 in their order, their nodes
+// and edges in theirs, every geometric quantity copied, so that a solver on it computes a kept
+// cell from the same numbers as on the whole mesh. An edge between a kept cell and one left out becomes a
 // boundary edge named rim_name (appended to boundary_names; the kept cell its left one).
 struct SubMesh {
   Mesh mesh;

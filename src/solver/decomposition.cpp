@@ -4,6 +4,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "common/bytes.hpp"
 #include "mesh/partition.hpp"
@@ -189,39 +190,39 @@ LocalRegion local_region(const Mesh& mesh, const Decomposition& whole) {
 
 namespace {
 
-// a mesh's, a decomposition's and a region's fields, in one order for both directions
-template <class Io>
-void mesh_fields(Io& io, Mesh& m) {
+// a mesh's, a decomposition's and a region's fields, in one order for both directions (const
+// to write, not to read)
+template <class Io, class M>
+void mesh_fields(Io& io, M& m) {
   io(m.source), io(m.node_x), io(m.node_y), io(m.node_b), io(m.n_cells), io(m.cell_nodes), io(m.cell_edges);
   io(m.cell_neighbors), io(m.area), io(m.centroid_x), io(m.centroid_y), io(m.inradius), io(m.cell_bed);
   io(m.cell_bed_gradient), io(m.n_edges), io(m.edge_cells), io(m.edge_nodes), io(m.edge_length), io(m.edge_nx);
   io(m.edge_ny), io(m.edge_boundary), io(m.boundary_names), io(m.cell_region), io(m.region_names);
 }
-template <class Io>
-void region_fields(Io& io, LocalRegion& r) {
+template <class Io, class R>
+void region_fields(Io& io, R& r) {
   mesh_fields(io, r.part.mesh);
   io(r.part.cell), io(r.part.edge), io(r.owned_block_first);
-  Decomposition& d = r.decomposition;
+  auto& d = r.decomposition;
   io(d.rank), io(d.ranks), io(d.halo_depth), io(d.block_owner), io(d.owned), io(d.region), io(d.seedable);
   io(d.beside_received), io(d.owned_cells), io(d.region_numbers), io(d.global_cell), io(d.boundary_slot);
   io(d.whole_boundary_edges);
   std::uint64_t peers = d.peers.size();
   io(peers);
-  d.peers.resize(peers);
+  if constexpr (!std::is_const_v<R>) d.peers.resize(peers);
   for (auto& p : d.peers) io(p.rank), io(p.send), io(p.recv);
 }
 
 }  // namespace
 
 void region_bytes(const LocalRegion& region, std::string& bytes) {
-  LocalRegion& fields = const_cast<LocalRegion&>(region);  // (only read)
   ByteWriter count(ByteWriter::Counting{});
   auto counted = [&](const auto& x) { count.put(x); };
-  region_fields(counted, fields);
+  region_fields(counted, region);
   ByteWriter out(bytes);
   bytes.reserve(count.length());
   auto put = [&](const auto& x) { out.put(x); };
-  region_fields(put, fields);
+  region_fields(put, region);
 }
 
 LocalRegion region_from_bytes(const std::string& bytes) {
