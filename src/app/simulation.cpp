@@ -319,7 +319,7 @@ class Run {
     if (!root_) return;
     double record[cell_width];
     for (const int c : decomposition_.owned_cells) {
-      pack_cell(*solver_, region_->owned_local(c), c, record);
+      pack_cell(c, record);
       states_.set_copy(c, record, record + Model::n_cons);
     }
     for (int r = 1; r < Ranks::size(); ++r) {
@@ -337,14 +337,15 @@ class Run {
     out.resize(decomposition_.owned_cells.size() * cell_width);
     double* at = out.data();
     for (const int c : decomposition_.owned_cells) {
-      pack_cell(*solver_, region_->owned_local(c), c, at);
+      pack_cell(c, at);
       at += cell_width;
     }
   }
-  // cell c's record of cell_width, from its index l in solver s
-  void pack_cell(const Solver<Model>& s, int l, int c, double* at) const {
-    for (int v = 0; v < Model::n_cons; ++v) at[v] = s.cons(v)[l];
-    s.primitive(l, at + Model::n_cons);
+  // owned cell c's record of cell_width
+  void pack_cell(int c, double* at) const {
+    const int l = region_->owned_local(c);
+    for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_->cons(v)[l];
+    solver_->primitive(l, at + Model::n_cons);
     recorder_.peaks(c, at + Model::n_cons + Model::n_prim);
   }
 
@@ -783,7 +784,7 @@ class Run {
       double* at = answers[r].data();
       for (const double cell : asked[r]) {
         const int c = static_cast<int>(cell);
-        pack_cell(*solver_, region_->owned_local(c), c, at);
+        pack_cell(c, at);
         at += cell_width;
       }
     }
