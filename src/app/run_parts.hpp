@@ -33,6 +33,7 @@ class CellStates {
   const Mesh& mesh() const { return mesh_; }
   int n_cells() const { return mesh_.n_cells; }
   const Model& model() const { return solver_->model(); }
+  const Solver<Model>& solver() const { return *solver_; }
   // cell c's index in the solver, -1 where another rank owns it
   int local(int c) const { return region_ ? region_->owned_local(c) : c; }
   void primitive(int c, double* P) const {
@@ -103,7 +104,10 @@ inline int locate(const Mesh& m, double x, double y) {
 // |u| of a primitive state (h, u, v, ...)
 inline double speed_of(const double* P) { return std::sqrt(P[1] * P[1] + P[2] * P[2]); }
 
-// Running per-cell peaks (the hazard maps, docs/engineering.md) and the output fields.
+// Running per-cell peaks (the hazard maps, docs/engineering.md) and the output fields. The
+// peaks are kept per cell of the solver, in its numbers (distributed: the rank's region, whose
+// owned cells it tracks); the root of a distributed run also holds a copy of every other cell's,
+// from the run's gather (set_copy), for what it writes of the whole mesh.
 template <class Model>
 class FieldRecorder {
  public:
@@ -111,68 +115,74 @@ class FieldRecorder {
   static constexpr int n_maps = 4;
   static constexpr const char* map_names[n_maps] = {"momentum_flux_max", "dynamic_pressure_max", "impact_pressure_max",
                                                     "arrival_time"};
+  // per cell: h_max, speed_max, the maps
+  static constexpr int n_peaks = 2 + n_maps;
+  static constexpr int arrival = n_peaks - 1;  // -1 where not reached
 
-  FieldRecorder(const CellStates<Model>& s, const ChuteProfile& chute, const Scene& scene)
-      : s_(s), chute_(chute), scene_(scene), h_max_(s.n_cells(), 0.0), speed_max_(s.n_cells(), 0.0),
-        maps_(static_cast<std::size_t>(n_maps) * s.n_cells(), 0.0) {
-    std::fill(maps_.begin() + 3 * static_cast<std::size_t>(s.n_cells()), maps_.end(), -1.0);  // not reached
+  FieldRecorder(const CellStates<Model>& s, const ChuteProfile& chute, const Scene& scene) : s_(s), chute_(chute), scene_(scene) {}
+
+  // No peaks yet for the solver's n cells (a new solver: its cells' peaks set after)
+  void attach(int n) {
+    for (int k = 0; k < n_peaks; ++k) own_[k].assign(n, k == arrival ? -1.0 : 0.0);
   }
-
-  // every cell's peaks (cells: only these, a distributed rank's own)
-  void track(double time, const std::vector<int>* cells = nullptr) {
-    const int count = cells ? static_cast<int>(cells->size()) : s_.n_cells();
-    for (int k = 0; k < count; ++k) {
-      const int c = cells ? (*cells)[k] : k;
+  // the peaks of the solver's cells (owned: only those marked, a distributed rank's own)
+  void track(double time, const unsigned char* owned = nullptr) {
+    const int n = static_cast<int>(own_[0].size());
+    for (int l = 0; l < n; ++l) {
+      if (owned && !owned[l]) continue;
       double P[Model::n_prim];
-      s_.primitive(c, P);
-      track(c, P, time);
+      s_.solver().primitive(l, P);
+      track(l, P, time);
     }
   }
-  // A cell's peaks with its state P at `time`. Pressures and the momentum flux only where the
-  // depth passes arrival_depth (a film's speed is no load).
-  void track(int c, const double* P, double time) {
+  // The solver's cell l's peaks with its state P at `time`. Pressures and the momentum flux only
+  // where the depth passes arrival_depth (a film's speed is no load).
+  void track(int l, const double* P, double time) {
     const double speed = speed_of(P);
-    h_max_[c] = std::max(h_max_[c], P[0]);
-    speed_max_[c] = std::max(speed_max_[c], speed);
+    own_[0][l] = std::max(own_[0][l], P[0]);
+    own_[1][l] = std::max(own_[1][l], speed);
     if (!(P[0] > scene_.arrival_depth)) return;
-    const std::size_t n = h_max_.size();
     const double rho = s_.model().bulk_density(P);
-    const double dynamic = rho * speed * speed;                                            // rho |u|²  [Pa]
-    const double hydrostatic = s_.model().force_density() * s_.model().weight(P, s_.slope(c).cos_zeta);  // rho g h cos zeta
-    maps_[c] = std::max(maps_[c], dynamic * P[0]);                                         // rho h |u|² [N/m]
-    maps_[n + c] = std::max(maps_[n + c], dynamic);
-    maps_[2 * n + c] = std::max(maps_[2 * n + c], dynamic + hydrostatic);
-    if (maps_[3 * n + c] < 0.0) maps_[3 * n + c] = time;
+    const double dynamic = rho * speed * speed;                                                       // rho |u|²  [Pa]
+    const double hydrostatic = s_.model().force_density() * s_.model().weight(P, s_.solver().slope(l).cos_zeta);  // rho g h cos zeta
+    own_[2][l] = std::max(own_[2][l], dynamic * P[0]);                                                // rho h |u|² [N/m]
+    own_[3][l] = std::max(own_[3][l], dynamic);
+    own_[4][l] = std::max(own_[4][l], dynamic + hydrostatic);
+    if (own_[arrival][l] < 0.0) own_[arrival][l] = time;
   }
 
-  const std::vector<double>& h_max() const { return h_max_; }
-  const std::vector<double>& speed_max() const { return speed_max_; }
-  const std::vector<double>& maps() const { return maps_; }
-  // cell c's peaks from its owner (a distributed run's gather): h_max, speed_max, the maps
-  static constexpr int n_peaks = 2 + n_maps;
-  void peaks(int c, double* out) const {
-    out[0] = h_max_[c], out[1] = speed_max_[c];
-    for (int k = 0; k < n_maps; ++k) out[2 + k] = maps_[k * h_max_.size() + c];
+  // Peak k of the whole mesh's cell c (the solver's, or on a distributed root its copy)
+  double peak(int k, int c) const {
+    const int l = s_.local(c);
+    return l >= 0 ? own_[k][l] : copy_[k][c];
   }
-  void set_peaks(int c, const double* in) {
-    h_max_[c] = in[0], speed_max_[c] = in[1];
-    for (int k = 0; k < n_maps; ++k) maps_[k * h_max_.size() + c] = in[2 + k];
+  // every cell's peak k, in the whole mesh's order (into out)
+  void whole(int k, std::vector<double>& out) const {
+    out.resize(s_.n_cells());
+    for (int c = 0; c < s_.n_cells(); ++c) out[c] = peak(k, c);
   }
-  void restore(std::vector<double> h_max, std::vector<double> speed_max, std::vector<double> maps) {
-    h_max_ = std::move(h_max);
-    speed_max_ = std::move(speed_max);
-    maps_ = std::move(maps);
+  // the solver's cell l's peaks, n_peaks values (a gather, a repartition, a restart)
+  void peaks(int l, double* out) const {
+    for (int k = 0; k < n_peaks; ++k) out[k] = own_[k][l];
+  }
+  void set_peaks(int l, const double* in) {
+    for (int k = 0; k < n_peaks; ++k) own_[k][l] = in[k];
+  }
+  // the distributed root's copy of the whole mesh's cell c
+  void set_copy(int c, const double* in) {
+    if (copy_[0].empty())
+      for (auto& v : copy_) v.resize(s_.n_cells());
+    for (int k = 0; k < n_peaks; ++k) copy_[k][c] = in[k];
   }
 
   // The hazard maps: the peaks, the first arrival and the current depth as the deposit.
   std::vector<CellField> map_fields() const {
     const int n = s_.n_cells();
     std::vector<CellField> f;
-    f.push_back(CellField{"h_max", 1, h_max_});
-    f.push_back(CellField{"speed_max", 1, speed_max_});
-    for (int k = 0; k < n_maps; ++k)
-      f.push_back(CellField{map_names[k], 1, std::vector<double>(maps_.begin() + k * static_cast<std::size_t>(n),
-                                                                 maps_.begin() + (k + 1) * static_cast<std::size_t>(n))});
+    for (int k = 0; k < n_peaks; ++k) {
+      f.push_back(CellField{k == 0 ? "h_max" : k == 1 ? "speed_max" : map_names[k - 2], 1, {}});
+      whole(k, f.back().values);
+    }
     CellField deposit{"deposit_depth", 1, std::vector<double>(n)};
     for (int c = 0; c < n; ++c) deposit.values[c] = s_.depth(c);
     f.push_back(std::move(deposit));
@@ -214,8 +224,8 @@ class FieldRecorder {
       bed[k] = s_.bed(c);
       surface[k] = bed[k] + P[0];
       rest[k] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
-      h_max[k] = h_max_[c];
-      speed_max[k] = speed_max_[c];
+      h_max[k] = peak(0, c);
+      speed_max[k] = peak(1, c);
       if constexpr (Model::n_outputs > 0) {
         double o[Model::n_outputs];
         s_.model().outputs(P, s_.slope(c), o);
@@ -229,8 +239,8 @@ class FieldRecorder {
   const CellStates<Model>& s_;
   const ChuteProfile& chute_;
   const Scene& scene_;
-  std::vector<double> h_max_, speed_max_;
-  std::vector<double> maps_;  // n_maps arrays of n_cells
+  std::vector<double> own_[n_peaks];   // per cell of the solver
+  std::vector<double> copy_[n_peaks];  // the distributed root's: per cell of the whole mesh
   // fields(): h, velocity, speed, bed, surface, at_rest, h_max, speed_max, the model's; of every
   // cell, and of a piece's cells
   mutable std::vector<CellField> fields_, piece_fields_;

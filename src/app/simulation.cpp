@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -104,12 +105,9 @@ class Run {
     }
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
     base_ = (std::filesystem::path(dir_) / sc_.name).string();
-    Checkpoint restart;
+    Checkpoint restart;  // (distributed: the root's; the others' its counters)
     const bool resumed = !opt_.restart.empty();
-    if (resumed) {
-      restart = read_checkpoint(opt_.restart);
-      check_restart(restart);
-    }
+    if (resumed) read_restart(restart);
     // the solver: on the whole mesh, or distributed on this rank's region (docs/distributed.md).
     // Repartitioning, the blocks are weighed by the material in them at the start, and later
     // partitions follow the flow; static, by their cells (the whole run's best guess: the
@@ -135,12 +133,11 @@ class Run {
     sum_.diagnostics = base_ + "_diagnostics.csv";
     std::size_t next = 0;
     if (resumed) {
-      fill_from(restart.state);
+      restore(restart);
       solver_->time = restart.time;
       solver_->steps = restart.steps;
       solver_->cell_steps = restart.cell_steps;
       solver_->boundary_outflow = restart.boundary_outflow;
-      recorder_.restore(restart.h_max, restart.speed_max, restart.maps);
       if (pvd_) pvd_->restore(restart.pvd);
       sum_.outputs_written = static_cast<int>(restart.outputs_written);
       // the first output time after the checkpoint's (the schedule may extend past the old end)
@@ -152,7 +149,7 @@ class Run {
       if (!dist_ || root_) full_stats();
       gather_probes();
       on_root([&] { write_diagnostics(0.0); });
-      recorder_.track(0.0, dist_ ? &decomposition_.owned_cells : nullptr);
+      recorder_.track(0.0, dist_ ? region_->decomposition.owned.data() : nullptr);
       write_output();
       next = 1;
     }
@@ -326,7 +323,7 @@ class Run {
       const double* in = gathered_cells_.begin(r);
       for (const int c : owned_by_[r]) {
         states_.set_copy(c, in, in + Model::n_cons);
-        recorder_.set_peaks(c, in + Model::n_cons + Model::n_prim);
+        recorder_.set_copy(c, in + Model::n_cons + Model::n_prim);
         in += cell_width;
       }
     }
@@ -346,7 +343,7 @@ class Run {
     const int l = region_->owned_local(c);
     for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_->cons(v)[l];
     solver_->primitive(l, at + Model::n_cons);
-    recorder_.peaks(c, at + Model::n_cons + Model::n_prim);
+    recorder_.peaks(l, at + Model::n_cons + Model::n_prim);
   }
 
   // A checkpoint must be this scene's, hold finite values, lie before the end and list outputs
@@ -359,7 +356,7 @@ class Run {
     if (!(std::isfinite(ck.time) && ck.time >= 0 && std::isfinite(ck.boundary_outflow) && ck.steps >= 0 && ck.cell_steps >= 0 &&
           ck.outputs_written >= 0 && ck.outputs_written == static_cast<std::int64_t>(ck.pvd.size())))
       throw InputError(f, "", "corrupt checkpoint: its time, counters or output list are out of range");
-    if (ck.maps.size() != recorder_.maps().size())
+    if (ck.maps.size() != static_cast<std::size_t>(FieldRecorder<Model>::n_maps) * mesh_.n_cells)
       throw InputError(f, "", "this checkpoint belongs to another scene or mesh than " + sc_.file + " (its hazard maps differ in size)");
     for (const auto* v : {&ck.state, &ck.h_max, &ck.speed_max, &ck.maps})
       for (double x : *v)
@@ -421,6 +418,7 @@ class Run {
     const LocalRegion* region = dist_ ? region_.get() : nullptr;
     states_.attach(*solver_, region);
     loads_.attach(*solver_, region);
+    recorder_.attach(solver_->n_cells());
     if (sc_.gate) solver_->set_gate(gate_edges(mesh), sc_.gate_opening_time);
   }
 
@@ -432,14 +430,57 @@ class Run {
     Ranks::min(mass);
     return mass[0];
   }
-  // The solver's cells from a whole-mesh state (components arrays of the whole mesh's cells)
-  void fill_from(const std::vector<double>& state) {
-    const int n = mesh_.n_cells, nl = solver_->n_cells();
-    for (int v = 0; v < Model::n_cons; ++v) {
-      double* U = solver_->mutable_cons(v);
-      for (int l = 0; l < nl; ++l) U[l] = state[static_cast<std::size_t>(v) * n + (dist_ ? region_->part.cell[l] : l)];
-    }
+  // The checkpoint to continue (distributed: the root reads and checks it, every rank gets its
+  // counters; the cells come after the partition: restore)
+  void read_restart(Checkpoint& ck) {
+    on_root([&] {
+      ck = read_checkpoint(opt_.restart);
+      check_restart(ck);
+    });
+    if (!dist_) return;
+    ByteWriter out;
+    if (root_) out.put(ck.time), out.put(ck.boundary_outflow), out.put(ck.steps), out.put(ck.cell_steps), out.put(ck.outputs_written);
+    const std::string counters = Ranks::broadcast(out.bytes(), 0);
+    ByteReader in(counters);
+    in.get(ck.time), in.get(ck.boundary_outflow), in.get(ck.steps), in.get(ck.cell_steps), in.get(ck.outputs_written);
+  }
+  // a cell's state and peaks (a restart's records, a repartition's kept cells)
+  static constexpr int kept_width = Model::n_cons + FieldRecorder<Model>::n_peaks;
+  // The solver's cells from the checkpoint's states and peaks. Distributed: the root sends each
+  // rank its owned cells' (ascending), one rank at a time, and lets go of the checkpoint's cells
+  // (a ghost's state comes with the first exchange).
+  void restore(Checkpoint& ck) {
+    const std::size_t n = mesh_.n_cells;
+    auto record = [&](std::size_t c, double* at) {  // cell c's state and peaks
+      for (int v = 0; v < Model::n_cons; ++v) at[v] = ck.state[v * n + c];
+      at[Model::n_cons] = ck.h_max[c], at[Model::n_cons + 1] = ck.speed_max[c];
+      for (int k = 0; k < FieldRecorder<Model>::n_maps; ++k) at[Model::n_cons + 2 + k] = ck.maps[k * n + c];
+    };
+    auto set = [&](int l, const double* at) {  // into the solver's cell l
+      for (int v = 0; v < Model::n_cons; ++v) solver_->mutable_cons(v)[l] = at[v];
+      recorder_.set_peaks(l, at + Model::n_cons);
+    };
+    double at[kept_width];
     gathered_ = false;
+    if (!dist_) {
+      for (std::size_t c = 0; c < n; ++c) record(c, at), set(static_cast<int>(c), at);
+      return;
+    }
+    std::string message;
+    Ranks::distribute(
+        [&](int r, std::string& bytes) {
+          bytes.resize(owned_by_[r].size() * sizeof at);
+          char* out = bytes.data();
+          for (const int c : owned_by_[r]) record(c, at), std::memcpy(out, at, sizeof at), out += sizeof at;
+        },
+        message);
+    if (root_) {
+      for (const int c : decomposition_.owned_cells) record(c, at), set(region_->owned_local(c), at);
+      ck.state = {}, ck.h_max = {}, ck.speed_max = {}, ck.maps = {};
+      return;
+    }
+    const char* in = message.data();
+    for (const int c : decomposition_.owned_cells) std::memcpy(at, in, sizeof at), set(region_->owned_local(c), at), in += sizeof at;
   }
 
   // the probes' cells in the whole mesh (distributed: the root's, sent to every rank)
@@ -563,14 +604,13 @@ class Run {
     const std::vector<int>& cells = solver_->active_cell_list();
     const int na = static_cast<int>(cells.size());
     const unsigned char* owned = dist_ ? region_->decomposition.owned.data() : nullptr;
-    const int* global = dist_ ? region_->part.cell.data() : nullptr;
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < na; ++k) {
       const int l = cells[k];
       if (owned && !owned[l]) continue;
       double P[Model::n_prim];
       solver_->primitive(l, P);
-      recorder_.track(global ? global[l] : l, P, solver_->time);
+      recorder_.track(l, P, solver_->time);
     }
   }
 
@@ -772,7 +812,11 @@ class Run {
       const int c = next->part.cell[l], q = decomposition_.owner_of_cell(c);
       if (q == me) {
         own_at.push_back(l);
-        for (int v = 0; v < Model::n_cons; ++v) kept.push_back(solver_->cons(v)[region_->owned_local(c)]);
+        kept.resize(kept.size() + kept_width);
+        const int old = region_->owned_local(c);
+        double* at = &kept[kept.size() - kept_width];
+        for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_->cons(v)[old];
+        recorder_.peaks(old, at + Model::n_cons);
       } else {
         wanted[q].push_back(c);
         wanted_at[q].push_back(l);
@@ -807,13 +851,16 @@ class Run {
     now.last_dt = last_dt, now.last_outflow = last_outflow, now.last_source = last_source;
     now.active_cell_steps = active_cell_steps, now.local_retakes = local_retakes;
     now.times = times;
-    for (std::size_t k = 0; k < own_at.size(); ++k)
-      for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[own_at[k]] = kept[k * Model::n_cons + v];
+    for (std::size_t k = 0; k < own_at.size(); ++k) {
+      const double* at = &kept[k * kept_width];
+      for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[own_at[k]] = at[v];
+      recorder_.set_peaks(own_at[k], at + Model::n_cons);
+    }
     for (int q = 0; q < ranks; ++q) {
       const double* in = answered[q].data();
       for (std::size_t k = 0; k < wanted[q].size(); ++k, in += cell_width) {
         for (int v = 0; v < Model::n_cons; ++v) now.mutable_cons(v)[wanted_at[q][k]] = in[v];
-        recorder_.set_peaks(static_cast<int>(wanted[q][k]), in + Model::n_cons + Model::n_prim);
+        recorder_.set_peaks(wanted_at[q][k], in + Model::n_cons + Model::n_prim);
       }
     }
   }
@@ -919,7 +966,7 @@ class Run {
       if (h > sc_.front_depth) runout = std::max(runout, mesh_.centroid_x[c]);
       if (h > sc_.at_rest_depth) area += mesh_.area[c];
       volume += h * mesh_.area[c];
-      speed = std::max(speed, recorder_.speed_max()[c]);
+      speed = std::max(speed, recorder_.peak(1, c));
     }
     std::ostringstream head, row;
     row.precision(10);
@@ -934,7 +981,7 @@ class Run {
     }
     for (std::size_t p = 0; p < sc_.probes.size(); ++p) {
       head << "," << sc_.probes[p].name << "_h_max," << sc_.probes[p].name << "_speed_max";
-      row << "," << recorder_.h_max()[probe_cells_[p]] << "," << recorder_.speed_max()[probe_cells_[p]];
+      row << "," << recorder_.peak(0, probe_cells_[p]) << "," << recorder_.peak(1, probe_cells_[p]);
     }
     return head.str() + "\n" + row.str() + "\n";
   }
@@ -959,9 +1006,12 @@ class Run {
     ck.next_output = static_cast<std::int64_t>(next);
     ck.outputs_written = sum_.outputs_written;
     ck.state.assign(states_.cons(0), states_.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh_.n_cells);
-    ck.h_max.assign(recorder_.h_max().begin(), recorder_.h_max().end());
-    ck.speed_max.assign(recorder_.speed_max().begin(), recorder_.speed_max().end());
-    ck.maps.assign(recorder_.maps().begin(), recorder_.maps().end());
+    recorder_.whole(0, ck.h_max);
+    recorder_.whole(1, ck.speed_max);
+    const std::size_t n = mesh_.n_cells;
+    ck.maps.resize(FieldRecorder<Model>::n_maps * n);
+    for (int k = 0; k < FieldRecorder<Model>::n_maps; ++k)
+      for (std::size_t c = 0; c < n; ++c) ck.maps[k * n + c] = recorder_.peak(2 + k, static_cast<int>(c));
     ck.pvd = pvd_->entries();
     sum_.checkpoint = base_ + ".ckpt";
     writing_ = true;
