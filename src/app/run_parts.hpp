@@ -79,14 +79,6 @@ class CellStates {
   std::vector<double> copy_U_, copy_P_;
 };
 
-template <class Model>
-double total_mass(const CellStates<Model>& s) {
-  const double* h = s.cons(0);
-  double m = 0;
-  for (int c = 0; c < s.n_cells(); ++c) m += h[c] * s.mesh().area[c];
-  return m;
-}
-
 inline int locate(const Mesh& m, double x, double y) {
   for (int c = 0; c < m.n_cells; ++c) {
     const auto& t = m.cell_nodes[c];

@@ -145,8 +145,7 @@ class Run {
     }
     start_cell_steps_ = solver_->cell_steps, start_steps_ = solver_->steps;
     if (!resumed) {
-      gather();
-      if (!dist_ || root_) full_stats();
+      full_stats();
       gather_probes();
       on_root([&] { write_diagnostics(0.0); });
       recorder_.track(0.0, dist_ ? region_->decomposition.owned.data() : nullptr);
@@ -237,8 +236,11 @@ class Run {
       throw RunFailure(failure + lost);
     }
     progress.finish();
-    gather();
-    if (!sum_.interrupted) on_root([&] { write_run_end(); });
+    const Totals end = totals();
+    if (!sum_.interrupted) {
+      gather();
+      on_root([&] { write_run_end(end); });
+    }
     sum_.steps = solver_->steps;
     sum_.cell_steps = solver_->steps - steps_at_start > 0 ? (solver_->steps - steps_at_start) * mesh_.n_cells : 0;
     sum_.active_cell_steps = solver_->active_cell_steps - active_at_start;
@@ -251,7 +253,7 @@ class Run {
       sum_.solver_seconds = Ranks::max(sum_.solver_seconds);
     }
     sum_.phases = solver_->times;
-    sum_.mass_final = !dist_ || root_ ? total_mass(states_) : 0.0;  // (distributed: the root's, gathered)
+    sum_.mass_final = end.mass;  // (distributed: the root's)
     sum_.mass_outflow = solver_->boundary_outflow;
     sum_.relative_mass_error = (sum_.mass_final + sum_.mass_outflow - sum_.mass_initial) / sum_.mass_initial;
     sum_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -340,10 +342,52 @@ class Run {
   }
   // owned cell c's record of cell_width
   void pack_cell(int c, double* at) const {
-    const int l = region_->owned_local(c);
+    const int l = states_.local(c);
     for (int v = 0; v < Model::n_cons; ++v) at[v] = solver_->cons(v)[l];
     solver_->primitive(l, at + Model::n_cons);
     recorder_.peaks(l, at + Model::n_cons + Model::n_prim);
+  }
+  // f(c, record) for every cell c of the whole mesh in its order, with the cell's record (pack_cell):
+  // from the solver, or distributed on the root from the owners, window_cells cells at a time (no
+  // copy of the whole state on the root; every rank calls it).
+  static constexpr int window_cells = 1 << 16;
+  template <class F>
+  void each_cell(F&& f) {
+    const int n = mesh_.n_cells;
+    double record[cell_width];
+    if (!dist_) {
+      for (int c = 0; c < n; ++c) pack_cell(c, record), f(c, static_cast<const double*>(record));
+      return;
+    }
+    const int ranks = Ranks::size();
+    const std::vector<int>& mine = decomposition_.owned_cells;
+    std::size_t sent = 0;
+    std::vector<std::size_t> first(root_ ? ranks : 0, 0);  // the root's: per rank, the window's first owned cell
+    std::vector<int> counts(ranks, 0);
+    std::vector<const double*> at(ranks);
+    for (int c0 = 0; c0 < n; c0 += window_cells) {
+      const int c1 = std::min(n, c0 + window_cells);
+      gather_send_.clear();
+      for (; sent < mine.size() && mine[sent] < c1; ++sent) {
+        gather_send_.resize(gather_send_.size() + cell_width);
+        pack_cell(mine[sent], &gather_send_[gather_send_.size() - cell_width]);
+      }
+      if (root_)
+        for (int r = 0; r < ranks; ++r) {
+          const std::vector<int>& cells = owned_by_[r];
+          const std::size_t last = std::lower_bound(cells.begin() + first[r], cells.end(), c1) - cells.begin();
+          counts[r] = static_cast<int>((last - first[r]) * cell_width);
+          first[r] = last;
+        }
+      Ranks::gather(gather_send_, gathered_cells_, counts);
+      if (!root_) continue;
+      for (int r = 0; r < ranks; ++r) at[r] = gathered_cells_.begin(r);
+      for (int c = c0; c < c1; ++c) {
+        const double*& in = at[decomposition_.owner_of_cell(c)];
+        f(c, in);
+        in += cell_width;
+      }
+    }
   }
 
   // A checkpoint must be this scene's, hold finite values, lie before the end and list outputs
@@ -422,11 +466,10 @@ class Run {
     if (sc_.gate) solver_->set_gate(gate_edges(mesh), sc_.gate_opening_time);
   }
 
-  // The initial state's mass (distributed: the root's sum over its gathered copy, every rank's)
+  // The initial state's mass (distributed: the root's sum, every rank's)
   double initial_mass() {
-    if (!dist_) return total_mass(states_);
-    gather();
-    std::vector<double> mass{root_ ? total_mass(states_) : INFINITY};
+    const double root_mass = totals().mass;
+    std::vector<double> mass{root_ ? root_mass : INFINITY};
     Ranks::min(mass);
     return mass[0];
   }
@@ -878,16 +921,41 @@ class Run {
     if (P[0] > sc_.front_depth) st.front = std::max(st.front, m.centroid_x[l]);
   }
   static constexpr int solid_component = Model::fraction_component >= 0 ? Model::fraction_component : 0;
-  // every cell's (distributed: the root's, from its gathered copy)
-  Stats full_stats() {
+  // every cell's, in the whole mesh's order (distributed: the root's; every rank calls it)
+  void full_stats() {
     step_stats_ = Stats{};
-    const double *mass = states_.cons(0), *solid = states_.cons(solid_component);
-    for (int c = 0; c < mesh_.n_cells; ++c) {
-      double P[Model::n_prim];
-      states_.primitive(c, P);
-      add(step_stats_, mesh_, c, mass[c], solid[c], P, speed_of(P));
-    }
-    return step_stats_;
+    each_cell([&](int c, const double* record) {
+      const double* P = record + Model::n_cons;
+      add(step_stats_, mesh_, c, record[0], record[solid_component], P, speed_of(P));
+    });
+  }
+  // What the end of a run reports of every cell, in the whole mesh's order (distributed: the
+  // root's; every rank calls it): the mass; the deposit's runout (the largest x with h >
+  // front_depth), area (h > at_rest_depth) and volume; the largest speed; per probe its cell's
+  // largest depth and speed.
+  struct Totals {
+    double mass = 0, runout = -INFINITY, area = 0, volume = 0, speed = 0;
+    std::vector<double> probe_peaks;  // h_max, speed_max per probe
+  };
+  Totals totals() {
+    Totals t;
+    t.probe_peaks.resize(2 * probe_cells_.size());
+    std::vector<std::pair<int, int>> probes;  // (cell, probe), by cell
+    for (std::size_t p = 0; p < probe_cells_.size(); ++p) probes.push_back({probe_cells_[p], static_cast<int>(p)});
+    std::sort(probes.begin(), probes.end());
+    auto probe = probes.begin();
+    each_cell([&](int c, const double* record) {
+      const double* peaks = record + Model::n_cons + Model::n_prim;
+      for (; probe != probes.end() && probe->first == c; ++probe)
+        t.probe_peaks[2 * probe->second] = peaks[0], t.probe_peaks[2 * probe->second + 1] = peaks[1];
+      const double h = model_.depth(record), a = mesh_.area[c];
+      t.mass += record[0] * a;
+      if (h > sc_.front_depth) t.runout = std::max(t.runout, mesh_.centroid_x[c]);
+      if (h > sc_.at_rest_depth) t.area += a;
+      t.volume += h * a;
+      t.speed = std::max(t.speed, peaks[1]);
+    });
+    return t;
   }
 
   void write_output() {
@@ -940,7 +1008,7 @@ class Run {
   }
 
   // At the end: the hazard maps (docs/engineering.md) and the obstacles' summary.
-  void write_run_end() {
+  void write_run_end(const Totals& end) {
     writing_ = true;
     std::vector<CellField> maps = recorder_.map_fields();
     if (!(model_.force_density() > 0.0))  // the dry model without bulk_density: no pressures
@@ -952,27 +1020,19 @@ class Run {
       sum_.obstacles = base_ + "_obstacles.csv";
       write_file_atomically(sum_.obstacles, loads_.summary());
     }
-    write_file_atomically(base_ + "_summary.csv", run_summary_row());
+    write_file_atomically(base_ + "_summary.csv", run_summary_row(end));
     writing_ = false;
   }
 
   // One row of what a parameter sweep compares (granfv sweep): the deposit's runout (the largest
   // x with h > front_depth) and area (h > at_rest_depth), the largest speed, per obstacle the
   // peak force and the volumes, per probe the largest depth and speed.
-  std::string run_summary_row() const {
-    double runout = -INFINITY, area = 0.0, volume = 0.0, speed = 0.0;
-    for (int c = 0; c < mesh_.n_cells; ++c) {
-      const double h = states_.depth(c);
-      if (h > sc_.front_depth) runout = std::max(runout, mesh_.centroid_x[c]);
-      if (h > sc_.at_rest_depth) area += mesh_.area[c];
-      volume += h * mesh_.area[c];
-      speed = std::max(speed, recorder_.peak(1, c));
-    }
+  std::string run_summary_row(const Totals& end) const {
     std::ostringstream head, row;
     row.precision(10);
     head << "t,steps,relative_mass_error,runout_x,deposit_area,volume_on_chute,largest_speed";
-    row << solver_->time << "," << solver_->steps << "," << (total_mass(states_) + solver_->boundary_outflow - sum_.mass_initial) / sum_.mass_initial
-        << "," << (std::isfinite(runout) ? runout : 0.0) << "," << area << "," << volume << "," << speed;
+    row << solver_->time << "," << solver_->steps << "," << (end.mass + solver_->boundary_outflow - sum_.mass_initial) / sum_.mass_initial
+        << "," << (std::isfinite(end.runout) ? end.runout : 0.0) << "," << end.area << "," << end.volume << "," << end.speed;
     for (const auto& ob : loads_.obstacles()) {
       const std::string& l = ob.label;
       head << "," << l << "_peak_horizontal_force_N," << l << "_peak_downslope_force_N," << l << "_held_m3," << l << "_passed_m3,"
@@ -981,7 +1041,7 @@ class Run {
     }
     for (std::size_t p = 0; p < sc_.probes.size(); ++p) {
       head << "," << sc_.probes[p].name << "_h_max," << sc_.probes[p].name << "_speed_max";
-      row << "," << recorder_.peak(0, probe_cells_[p]) << "," << recorder_.peak(1, probe_cells_[p]);
+      row << "," << end.probe_peaks[2 * p] << "," << end.probe_peaks[2 * p + 1];
     }
     return head.str() + "\n" + row.str() + "\n";
   }
