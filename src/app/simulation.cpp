@@ -105,7 +105,7 @@ class Run {
     }
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
     base_ = (std::filesystem::path(dir_) / sc_.name).string();
-    Checkpoint restart;  // (distributed: the root's; the others' its counters)
+    Checkpoint restart;  // its counters (the root's reader_ holds its cells and output list)
     const bool resumed = !opt_.restart.empty();
     if (resumed) read_restart(restart);
     // the solver: on the whole mesh, or distributed on this rank's region (docs/distributed.md).
@@ -113,7 +113,7 @@ class Run {
     // partitions follow the flow; static, by their cells (the whole run's best guess: the
     // starting material's weights leave one rank the chute the flow runs onto)
     if (!dist_) build_solver(mesh_, std::move(conditions_));
-    else if (root_ && opt_.repartition_imbalance > 0.0) partition(material_weights(resumed ? &restart.state : nullptr));
+    else if (root_ && opt_.repartition_imbalance > 0.0) partition(resumed ? restart_weights_ : material_weights());
     else partition({});  // (the weights are the root's)
     set_initial_state(*solver_, sc_.initial);
     const double mass0 = initial_mass();
@@ -133,12 +133,13 @@ class Run {
     sum_.diagnostics = base_ + "_diagnostics.csv";
     std::size_t next = 0;
     if (resumed) {
-      restore(restart);
+      restore();
       solver_->time = restart.time;
       solver_->steps = restart.steps;
       solver_->cell_steps = restart.cell_steps;
       solver_->boundary_outflow = restart.boundary_outflow;
       if (pvd_) pvd_->restore(restart.pvd);
+      reader_.reset();
       sum_.outputs_written = static_cast<int>(restart.outputs_written);
       // the first output time after the checkpoint's (the schedule may extend past the old end)
       while (next < schedule_.size() && schedule_[next] <= restart.time + 1e-12 * std::max(1.0, sc_.end_time)) ++next;
@@ -215,24 +216,25 @@ class Run {
       progress.finish();
       // the last good state, each file on its own: a full disk may refuse them too. After a
       // failed write the previous checkpoint stays: it and the outputs it lists are complete.
+      // (every rank takes part; the root writes and tells)
       std::string lost;
-      gather();
-      if (!root_) throw RunFailure(failure);  // the root writes and tells
+      const bool was_writing = dist_ ? Ranks::max(static_cast<int>(writing_)) != 0 : writing_;
       try {
-        whole_vtu().write(base_ + "_last_good.vtu", recorder_.fields());
+        gather();
+        on_root([&] { whole_vtu().write(base_ + "_last_good.vtu", recorder_.fields()); });
       } catch (const std::exception& e) {
         lost += "; the last good state was not written (" + std::string(e.what()) + ")";
       }
-      if (writing_) {
+      if (was_writing) {
         lost += "; the last complete checkpoint is kept";
       } else {
         try {
-          sum_.checkpoint = base_ + ".ckpt";
-          store_checkpoint(next);
+          write_checkpoint_file(next);
         } catch (const std::exception& e) {
           lost += "; no new checkpoint (" + std::string(e.what()) + "), the previous one is kept";
         }
       }
+      if (!root_) throw RunFailure(failure);
       throw RunFailure(failure + lost);
     }
     progress.finish();
@@ -400,11 +402,8 @@ class Run {
     if (!(std::isfinite(ck.time) && ck.time >= 0 && std::isfinite(ck.boundary_outflow) && ck.steps >= 0 && ck.cell_steps >= 0 &&
           ck.outputs_written >= 0 && ck.outputs_written == static_cast<std::int64_t>(ck.pvd.size())))
       throw InputError(f, "", "corrupt checkpoint: its time, counters or output list are out of range");
-    if (ck.maps.size() != static_cast<std::size_t>(FieldRecorder<Model>::n_maps) * mesh_.n_cells)
-      throw InputError(f, "", "this checkpoint belongs to another scene or mesh than " + sc_.file + " (its hazard maps differ in size)");
-    for (const auto* v : {&ck.state, &ck.h_max, &ck.speed_max, &ck.maps})
-      for (double x : *v)
-        if (!std::isfinite(x)) throw InputError(f, "", "corrupt checkpoint: it holds a value that is not a finite number");
+    if (ck.n_peaks != static_cast<std::uint64_t>(FieldRecorder<Model>::n_peaks))
+      throw InputError(f, "", "this checkpoint belongs to another scene or mesh than " + sc_.file + " (its hazard maps differ in number)");
     if (ck.time >= sc_.end_time * (1 - 1e-12)) {
       std::ostringstream s;
       s << "the checkpoint is at t = " << ck.time << " s, at or past [time] end = " << sc_.end_time << " s of " << sc_.file
@@ -473,12 +472,29 @@ class Run {
     Ranks::min(mass);
     return mass[0];
   }
-  // The checkpoint to continue (distributed: the root reads and checks it, every rank gets its
-  // counters; the cells come after the partition: restore)
+  // The checkpoint to continue: the root opens and checks it (its header, output list, sum),
+  // then reads its cells a window at a time: every value finite, and the first partition's
+  // weights (material_weights) of the checkpoint's state. Distributed: every rank gets the
+  // counters; the cells come after the partition (restore).
   void read_restart(Checkpoint& ck) {
     on_root([&] {
-      ck = read_checkpoint(opt_.restart);
+      reader_ = std::make_unique<CheckpointReader>(opt_.restart);
+      ck = reader_->head();
       check_restart(ck);
+      constexpr int B = Solver<Model>::block_cells;
+      restart_weights_.assign((mesh_.n_cells + B - 1) / B, 1);
+      std::vector<double> window(static_cast<std::size_t>(window_cells) * kept_width);
+      for (int c0 = 0; c0 < mesh_.n_cells; c0 += window_cells) {
+        const int count = std::min(window_cells, mesh_.n_cells - c0);
+        reader_->cells(c0, count, window.data());
+        for (int k = 0; k < count; ++k) {
+          const double* record = &window[static_cast<std::size_t>(k) * kept_width];
+          for (int v = 0; v < kept_width; ++v)
+            if (!std::isfinite(record[v]))
+              throw InputError(opt_.restart, "", "corrupt checkpoint: it holds a value that is not a finite number");
+          restart_weights_[(c0 + k) / B] += record[0] > 0.0;
+        }
+      }
     });
     if (!dist_) return;
     ByteWriter out;
@@ -487,43 +503,53 @@ class Run {
     ByteReader in(counters);
     in.get(ck.time), in.get(ck.boundary_outflow), in.get(ck.steps), in.get(ck.cell_steps), in.get(ck.outputs_written);
   }
-  // a cell's state and peaks (a restart's records, a repartition's kept cells)
+  // a cell's state and peaks (a checkpoint's record, a repartition's kept cells)
   static constexpr int kept_width = Model::n_cons + FieldRecorder<Model>::n_peaks;
-  // The solver's cells from the checkpoint's states and peaks. Distributed: the root sends each
-  // rank its owned cells' (ascending), one rank at a time, and lets go of the checkpoint's cells
-  // (a ghost's state comes with the first exchange).
-  void restore(Checkpoint& ck) {
-    const std::size_t n = mesh_.n_cells;
-    auto record = [&](std::size_t c, double* at) {  // cell c's state and peaks
-      for (int v = 0; v < Model::n_cons; ++v) at[v] = ck.state[v * n + c];
-      at[Model::n_cons] = ck.h_max[c], at[Model::n_cons + 1] = ck.speed_max[c];
-      for (int k = 0; k < FieldRecorder<Model>::n_maps; ++k) at[Model::n_cons + 2 + k] = ck.maps[k * n + c];
-    };
+  // The solver's cells from the checkpoint's. Distributed: the root reads each rank's owned cells
+  // (ascending), a run of consecutive cells at a time, and sends them, one rank at a time (a
+  // ghost's state comes with the first exchange).
+  void restore() {
     auto set = [&](int l, const double* at) {  // into the solver's cell l
       for (int v = 0; v < Model::n_cons; ++v) solver_->mutable_cons(v)[l] = at[v];
       recorder_.set_peaks(l, at + Model::n_cons);
     };
-    double at[kept_width];
     gathered_ = false;
+    // cells' records, ascending, into out: the runs of consecutive cells read at once
+    auto read = [&](const std::vector<int>& cells, double* out) {
+      for (std::size_t k = 0; k < cells.size();) {
+        std::size_t end = k + 1;
+        while (end < cells.size() && cells[end] == cells[end - 1] + 1) ++end;
+        reader_->cells(cells[k], end - k, out + k * kept_width);
+        k = end;
+      }
+    };
+    std::vector<double> mine;
     if (!dist_) {
-      for (std::size_t c = 0; c < n; ++c) record(c, at), set(static_cast<int>(c), at);
+      for (int c0 = 0; c0 < mesh_.n_cells; c0 += window_cells) {
+        const int count = std::min(window_cells, mesh_.n_cells - c0);
+        mine.resize(static_cast<std::size_t>(count) * kept_width);
+        reader_->cells(c0, count, mine.data());
+        for (int k = 0; k < count; ++k) set(c0 + k, &mine[static_cast<std::size_t>(k) * kept_width]);
+      }
       return;
     }
     std::string message;
     Ranks::distribute(
         [&](int r, std::string& bytes) {
-          bytes.resize(owned_by_[r].size() * sizeof at);
-          char* out = bytes.data();
-          for (const int c : owned_by_[r]) record(c, at), std::memcpy(out, at, sizeof at), out += sizeof at;
+          bytes.resize(owned_by_[r].size() * kept_width * sizeof(double));
+          read(owned_by_[r], reinterpret_cast<double*>(bytes.data()));
         },
         message);
+    const std::vector<int>& own = decomposition_.owned_cells;
+    const double* in;
     if (root_) {
-      for (const int c : decomposition_.owned_cells) record(c, at), set(region_->owned_local(c), at);
-      ck.state = {}, ck.h_max = {}, ck.speed_max = {}, ck.maps = {};
-      return;
+      mine.resize(own.size() * kept_width);
+      read(own, mine.data());
+      in = mine.data();
+    } else {
+      in = reinterpret_cast<const double*>(message.data());
     }
-    const char* in = message.data();
-    for (const int c : decomposition_.owned_cells) std::memcpy(at, in, sizeof at), set(region_->owned_local(c), at), in += sizeof at;
+    for (std::size_t k = 0; k < own.size(); ++k) set(region_->owned_local(own[k]), in + k * kept_width);
   }
 
   // the probes' cells in the whole mesh (distributed: the root's, sent to every rank)
@@ -815,13 +841,13 @@ class Run {
   }
 
   // The first partition's weights: 1 + per block its cells with material (what the first step
-  // computes, but for the active set's rings around it), of the starting state (the same on every
-  // rank, from the scene) or of a checkpoint's (state)
-  std::vector<int> material_weights(const std::vector<double>* state) const {
+  // computes, but for the active set's rings around it), of the starting state (the root's, from
+  // the scene; a checkpoint's: read_restart)
+  std::vector<int> material_weights() const {
     constexpr int B = Solver<Model>::block_cells;
     const int n = mesh_.n_cells;
     std::vector<int> weights((n + B - 1) / B, 1);
-    for (int c = 0; c < n; ++c) weights[c / B] += (state ? (*state)[c] : initial_depth(mesh_, c, sc_.initial)) > 0.0;
+    for (int c = 0; c < n; ++c) weights[c / B] += initial_depth(mesh_, c, sc_.initial) > 0.0;
     return weights;
   }
   // A repartition's weights: 1 + per block the cells the last step computed (summed over the
@@ -1046,37 +1072,32 @@ class Run {
     return head.str() + "\n" + row.str() + "\n";
   }
 
-  // The checkpoint of the state after `next` outputs: every rank's cells (collective).
+  // The checkpoint of the state after `next` outputs: the root writes every cell's, which
+  // each_cell brings it in the whole mesh's order (every rank calls it).
   void write_checkpoint_file(std::size_t next) {
-    gather();
     sum_.checkpoint = base_ + ".ckpt";
-    on_root([&] { store_checkpoint(next); });
-  }
-  // The root's part: the file.
-  void store_checkpoint(std::size_t next) {
-    Checkpoint& ck = checkpoint_;  // kept: its arrays are refilled, not allocated, each time
-    ck.scene_hash = hash_;
-    ck.n_cells = mesh_.n_cells;
-    ck.n_cons = Model::n_cons;
-    ck.time = solver_->time;
-    ck.boundary_outflow = solver_->boundary_outflow;
-    ck.steps = solver_->steps;
-    // (distributed: each rank's solver counts its region's cells)
-    ck.cell_steps = dist_ ? start_cell_steps_ + (solver_->steps - start_steps_) * mesh_.n_cells : solver_->cell_steps;
-    ck.next_output = static_cast<std::int64_t>(next);
-    ck.outputs_written = sum_.outputs_written;
-    ck.state.assign(states_.cons(0), states_.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh_.n_cells);
-    recorder_.whole(0, ck.h_max);
-    recorder_.whole(1, ck.speed_max);
-    const std::size_t n = mesh_.n_cells;
-    ck.maps.resize(FieldRecorder<Model>::n_maps * n);
-    for (int k = 0; k < FieldRecorder<Model>::n_maps; ++k)
-      for (std::size_t c = 0; c < n; ++c) ck.maps[k * n + c] = recorder_.peak(2 + k, static_cast<int>(c));
-    ck.pvd = pvd_->entries();
-    sum_.checkpoint = base_ + ".ckpt";
-    writing_ = true;
-    write_checkpoint(sum_.checkpoint, ck);
-    writing_ = false;
+    std::unique_ptr<CheckpointWriter> file;
+    on_root([&] {
+      writing_ = true;
+      Checkpoint head;
+      head.scene_hash = hash_;
+      head.n_cells = mesh_.n_cells;
+      head.n_cons = Model::n_cons;
+      head.n_peaks = FieldRecorder<Model>::n_peaks;
+      head.time = solver_->time;
+      head.boundary_outflow = solver_->boundary_outflow;
+      head.steps = solver_->steps;
+      // (distributed: each rank's solver counts its region's cells)
+      head.cell_steps = dist_ ? start_cell_steps_ + (solver_->steps - start_steps_) * mesh_.n_cells : solver_->cell_steps;
+      head.next_output = static_cast<std::int64_t>(next);
+      head.outputs_written = sum_.outputs_written;
+      file = std::make_unique<CheckpointWriter>(sum_.checkpoint, head);
+    });
+    each_cell([&](int, const double* record) { file->cell(record, record + Model::n_cons + Model::n_prim); });
+    on_root([&] {
+      file->finish(pvd_->entries());
+      writing_ = false;
+    });
   }
 
   // A probe's h, u, v and the model's outputs: the solver's, or in a distributed run the ones
@@ -1165,7 +1186,8 @@ class Run {
   FieldRecorder<Model> recorder_;
   std::unique_ptr<VtuWriter> vtu_;  // the whole mesh's outputs (whole_vtu: the root's, made at its first)
   std::unique_ptr<VtuWriter> piece_vtu_;  // distributed: this rank's piece of each output (write_pieces)
-  Checkpoint checkpoint_;
+  std::unique_ptr<CheckpointReader> reader_;  // a restart's checkpoint (the root's), until restore
+  std::vector<int> restart_weights_;          // its blocks' material_weights (the root's)
   std::vector<double> schedule_;
   std::uint64_t hash_;
   std::vector<int> probe_cells_;

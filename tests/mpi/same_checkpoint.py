@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Run by tests/mpi/test_mpi.sh: two checkpoints (src/io/checkpoint.cpp, GRANFVC2) hold the same
+"""Run by tests/mpi/test_mpi.sh: two checkpoints (src/io/checkpoint.cpp, GRANFVC3) hold the same
 bytes, but that B's output list may name a distributed run's NAME_NNNN.pvtu where A's names
 NAME_NNNN.vtu (its checksum then differs too). Exit 0 when they agree.
 Usage: same_checkpoint.py A.ckpt B.ckpt"""
@@ -9,10 +9,8 @@ import sys
 
 def parts(path):
     data = open(path, "rb").read()
-    at = 8 + 9 * 8  # the header: magic, hash, counts, time, outflow, counters
-    for _ in range(4):  # the state, h_max, speed_max, the maps
-        (n,) = struct.unpack_from("<Q", data, at)
-        at += 8 + 8 * n
+    cells, cons, peaks = struct.unpack_from("<QQQ", data, 16)  # after the magic and the scene hash
+    at = 8 + 10 * 8 + 8 * cells * (cons + peaks)  # the header (magic, hash, counts, time, outflow, counters), the cells
     (entries,) = struct.unpack_from("<Q", data, at)
     at += 8
     names = []

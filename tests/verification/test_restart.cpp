@@ -125,7 +125,7 @@ TEST(Restart, RefusesForeignAndCorruptCheckpoints) {
   }
   // truncated
   std::filesystem::resize_file(corrupt, 20);
-  EXPECT_THROW(read_checkpoint(corrupt), InputError);
+  EXPECT_THROW(CheckpointReader{corrupt}, InputError);
 }
 
 TEST(Restart, AnInterruptedRunLeavesACheckpointThatFinishesTheRun) {
