@@ -241,18 +241,11 @@ class ObstacleLoads {
   }
 
   // At the end of a run, per obstacle: the volume held (at rest, in contact with it through
-  // material at rest, upslope of its downslope end) and passed (downslope of it).
-  void settle_volumes(double at_rest_depth, double at_rest_speed) {
+  // material at rest, upslope of its downslope end) and passed (downslope of it), from every
+  // cell's depth h and whether it is at rest (the run's end totals).
+  void settle_volumes(const std::vector<double>& h, const std::vector<char>& resting) {
     const Mesh& m = s_.mesh();
     const int n = m.n_cells;
-    std::vector<double> h(n);
-    std::vector<char> resting(n);
-    for (int c = 0; c < n; ++c) {
-      double P[Model::n_prim];
-      s_.primitive(c, P);
-      h[c] = P[0];
-      resting[c] = P[0] > at_rest_depth && std::hypot(P[1], P[2]) < at_rest_speed;
-    }
     std::vector<int> seen(n, -1);  // the obstacle whose flood fill reached the cell
     for (std::size_t o = 0; o < obstacles_.size(); ++o) {
       Obstacle& ob = obstacles_[o];

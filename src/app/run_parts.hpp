@@ -17,13 +17,12 @@ namespace granfv {
 namespace run_detail {
 
 // The run's cells by their numbers in the whole mesh, for what reads them there (the recorder,
-// the loads, the totals): the solver's cells, or in a distributed run (docs/distributed.md) the
-// owned cells from this rank's solver, which holds its region in local numbers, and every other
-// cell from the root's copy of the owners' (filled by the run's gather: set_copy).
+// the loads): the solver's cells, or in a distributed run (docs/distributed.md) the owned cells
+// from this rank's solver, which holds its region in local numbers. Any cell's geometry: on a
+// distributed root, which holds the whole mesh, from it where another rank owns the cell.
 template <class Model>
 class CellStates {
  public:
-  static constexpr int NC = Model::n_cons, NP = Model::n_prim;
   CellStates(const Mesh& mesh, const ChuteProfile& chute) : mesh_(mesh), chute_(chute) {}
   // region: the rank's region s is on (null: s is on the whole mesh)
   void attach(const Solver<Model>& s, const LocalRegion* region) {
@@ -36,36 +35,17 @@ class CellStates {
   const Solver<Model>& solver() const { return *solver_; }
   // cell c's index in the solver, -1 where another rank owns it
   int local(int c) const { return region_ ? region_->owned_local(c) : c; }
-  void primitive(int c, double* P) const {
-    if (const int l = local(c); l >= 0) return solver_->primitive(l, P);
-    std::copy_n(&copy_P_[static_cast<std::size_t>(c) * NP], NP, P);
-  }
-  double depth(int c) const {
-    if (const int l = local(c); l >= 0) return solver_->depth(l);
-    double U[NC];
-    for (int v = 0; v < NC; ++v) U[v] = copy_U_[static_cast<std::size_t>(v) * mesh_.n_cells + c];
-    return solver_->model().depth(U);
-  }
+  // an owned cell's state
+  void primitive(int c, double* P) const { solver_->primitive(local(c), P); }
+  double depth(int c) const { return solver_->depth(local(c)); }
   SlopeGeometry slope(int c) const {
     const int l = local(c);
     return l >= 0 ? solver_->slope(l) : chute_.local(mesh_.centroid_x[c]);
   }
-  // the cell's geometry (an owned cell's from the solver's mesh: a distributed rank but the root
-  // holds no other)
+  // any cell's geometry (an owned cell's from the solver's mesh)
   double area(int c) const { return geometry(c, &Mesh::area); }
   double centroid_x(int c) const { return geometry(c, &Mesh::centroid_x); }
   double bed(int c) const { return geometry(c, &Mesh::cell_bed); }
-  // the whole mesh's conserved states, cons(v)[c] (distributed: the root's copy)
-  const double* cons(int v) const {
-    return region_ ? copy_U_.data() + static_cast<std::size_t>(v) * mesh_.n_cells : solver_->cons(v);
-  }
-  // the root's copy of cell c: its state and primitives
-  void set_copy(int c, const double* U, const double* P) {
-    const std::size_t n = mesh_.n_cells;
-    if (copy_U_.empty()) copy_U_.resize(NC * n), copy_P_.resize(NP * n);
-    for (int v = 0; v < NC; ++v) copy_U_[v * n + c] = U[v];
-    std::copy_n(P, NP, &copy_P_[c * NP]);
-  }
 
  private:
   double geometry(int c, std::vector<double> Mesh::*field) const {
@@ -76,7 +56,6 @@ class CellStates {
   const ChuteProfile& chute_;
   const Solver<Model>* solver_ = nullptr;
   const LocalRegion* region_ = nullptr;
-  std::vector<double> copy_U_, copy_P_;
 };
 
 inline int locate(const Mesh& m, double x, double y) {
@@ -98,8 +77,8 @@ inline double speed_of(const double* P) { return std::sqrt(P[1] * P[1] + P[2] * 
 
 // Running per-cell peaks (the hazard maps, docs/engineering.md) and the output fields. The
 // peaks are kept per cell of the solver, in its numbers (distributed: the rank's region, whose
-// owned cells it tracks); the root of a distributed run also holds a copy of every other cell's,
-// from the run's gather (set_copy), for what it writes of the whole mesh.
+// owned cells it tracks); what a distributed root writes of the whole mesh comes from the
+// owners cell by cell (the map_fields and fields that take `each`).
 template <class Model>
 class FieldRecorder {
  public:
@@ -143,51 +122,68 @@ class FieldRecorder {
     if (own_[arrival][l] < 0.0) own_[arrival][l] = time;
   }
 
-  // Peak k of the whole mesh's cell c (the solver's, or on a distributed root its copy)
-  double peak(int k, int c) const {
-    const int l = s_.local(c);
-    return l >= 0 ? own_[k][l] : copy_[k][c];
-  }
-  // every cell's peak k, in the whole mesh's order (into out)
-  void whole(int k, std::vector<double>& out) const {
-    out.resize(s_.n_cells());
-    for (int c = 0; c < s_.n_cells(); ++c) out[c] = peak(k, c);
-  }
-  // the solver's cell l's peaks, n_peaks values (a gather, a repartition, a restart)
+  // Peak k of the whole mesh's cell c (the solver's: on a distributed rank, an owned cell)
+  double peak(int k, int c) const { return own_[k][s_.local(c)]; }
+  // the solver's cell l's peaks, n_peaks values (a checkpoint, a repartition, a restart)
   void peaks(int l, double* out) const {
     for (int k = 0; k < n_peaks; ++k) out[k] = own_[k][l];
   }
   void set_peaks(int l, const double* in) {
     for (int k = 0; k < n_peaks; ++k) own_[k][l] = in[k];
   }
-  // the distributed root's copy of the whole mesh's cell c
-  void set_copy(int c, const double* in) {
-    if (copy_[0].empty())
-      for (auto& v : copy_) v.resize(s_.n_cells());
-    for (int k = 0; k < n_peaks; ++k) copy_[k][c] = in[k];
-  }
 
-  // The hazard maps: the peaks, the first arrival and the current depth as the deposit.
-  std::vector<CellField> map_fields() const {
-    const int n = s_.n_cells();
+  // The hazard maps of count cells: the peaks, the first arrival and the current depth as the
+  // deposit, the bed. each(put) calls put(c, peaks, depth) for every cell c (c < count) of the
+  // whole mesh: from the solver (maps(), serial), or a distributed root's from the owners.
+  template <class Each>
+  std::vector<CellField> map_fields(int count, Each&& each) const {
     std::vector<CellField> f;
-    for (int k = 0; k < n_peaks; ++k) {
-      f.push_back(CellField{k == 0 ? "h_max" : k == 1 ? "speed_max" : map_names[k - 2], 1, {}});
-      whole(k, f.back().values);
-    }
-    CellField deposit{"deposit_depth", 1, std::vector<double>(n)};
-    for (int c = 0; c < n; ++c) deposit.values[c] = s_.depth(c);
-    f.push_back(std::move(deposit));
-    f.push_back(CellField{"bed", 1, s_.mesh().cell_bed});
+    for (int k = 0; k < n_peaks; ++k)
+      f.push_back(CellField{k == 0 ? "h_max" : k == 1 ? "speed_max" : map_names[k - 2], 1, std::vector<double>(count)});
+    f.push_back(CellField{"deposit_depth", 1, std::vector<double>(count)});
+    each([&](int c, const double* peaks, double depth) {
+      for (int k = 0; k < n_peaks; ++k) f[k].values[c] = peaks[k];
+      f[n_peaks].values[c] = depth;
+    });
+    f.push_back(CellField{"bed", 1, count > 0 ? s_.mesh().cell_bed : std::vector<double>{}});
     return f;
+  }
+  // the whole mesh's maps from the solver (serial)
+  std::vector<CellField> map_fields() const {
+    return map_fields(s_.n_cells(), [&](auto&& put) {
+      double p[n_peaks];
+      for (int c = 0; c < s_.n_cells(); ++c) peaks(c, p), put(c, p, s_.depth(c));
+    });
   }
 
   // The output fields of the current state, in buffers kept from one output to the next (fresh
   // memory costs a page fault per 4 KiB here, more than filling it). With `cells` (a distributed
   // rank's piece), those cells' values in their order (VtuWriter's piece).
   const std::vector<CellField>& fields(const std::vector<int>* cells = nullptr) const {
-    std::vector<CellField>& f = cells ? piece_fields_ : fields_;
     const int count = cells ? static_cast<int>(cells->size()) : s_.n_cells();
+    std::vector<CellField>& f = buffers(cells ? piece_fields_ : fields_, count);
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < count; ++k) {
+      const int c = cells ? (*cells)[k] : k;
+      double P[Model::n_prim];
+      s_.primitive(c, P);
+      const int l = s_.local(c);
+      cell_fields(f, k, c, P, own_[0][l], own_[1][l]);
+    }
+    return f;
+  }
+  // The same of every cell of the whole mesh (count of them, or 0) from each(put), which calls
+  // put(c, primitives, peaks) for every cell c: a distributed root's, from the owners.
+  template <class Each>
+  const std::vector<CellField>& fields(int count, Each&& each) const {
+    std::vector<CellField>& f = buffers(fields_, count);
+    each([&](int c, const double* P, const double* peaks) { cell_fields(f, c, c, P, peaks[0], peaks[1]); });
+    return f;
+  }
+
+ private:
+  // the output fields' buffers for count cells (made at the first output, or for a new count)
+  std::vector<CellField>& buffers(std::vector<CellField>& f, int count) const {
     if (f.empty() || f[0].values.size() != static_cast<std::size_t>(count)) {
       f.clear();
       for (const auto& [name, components] : std::initializer_list<std::pair<const char*, int>>{
@@ -195,44 +191,37 @@ class FieldRecorder {
         f.push_back(CellField{name, components, std::vector<double>(static_cast<std::size_t>(components) * count)});
       for (int k = 0; k < Model::n_outputs; ++k) f.push_back(CellField{Model::output_names[k], 1, std::vector<double>(count)});
     }
-    double *h = f[0].values.data(), *vel = f[1].values.data(), *speed = f[2].values.data(), *bed = f[3].values.data(),
-           *surface = f[4].values.data(), *rest = f[5].values.data(), *h_max = f[6].values.data(),
-           *speed_max = f[7].values.data();
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < count; ++k) {
-      const int c = cells ? (*cells)[k] : k;
-      double P[Model::n_prim];
-      s_.primitive(c, P);
-      const double sp = speed_of(P);
-      h[k] = P[0];
-      double* u = vel + 3 * static_cast<std::size_t>(k);
-      if (scene_.physical_frame) {  // u e_downslope + v e_y
-        const auto downslope = chute_.downslope(s_.centroid_x(c));
-        u[0] = P[1] * downslope[0], u[1] = P[2], u[2] = P[1] * downslope[2];
-      } else {
-        u[0] = P[1], u[1] = P[2], u[2] = 0.0;
-      }
-      speed[k] = sp;
-      bed[k] = s_.bed(c);
-      surface[k] = bed[k] + P[0];
-      rest[k] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
-      h_max[k] = peak(0, c);
-      speed_max[k] = peak(1, c);
-      if constexpr (Model::n_outputs > 0) {
-        double o[Model::n_outputs];
-        s_.model().outputs(P, s_.slope(c), o);
-        for (int j = 0; j < Model::n_outputs; ++j) f[8 + j].values[k] = o[j];
-      }
-    }
     return f;
   }
+  // the output values of the whole mesh's cell c (primitives P, its peak depth and speed) at k
+  void cell_fields(std::vector<CellField>& f, int k, int c, const double* P, double h_max, double speed_max) const {
+    const double sp = speed_of(P);
+    f[0].values[k] = P[0];
+    double* u = f[1].values.data() + 3 * static_cast<std::size_t>(k);
+    if (scene_.physical_frame) {  // u e_downslope + v e_y
+      const auto downslope = chute_.downslope(s_.centroid_x(c));
+      u[0] = P[1] * downslope[0], u[1] = P[2], u[2] = P[1] * downslope[2];
+    } else {
+      u[0] = P[1], u[1] = P[2], u[2] = 0.0;
+    }
+    f[2].values[k] = sp;
+    const double bed = s_.bed(c);
+    f[3].values[k] = bed;
+    f[4].values[k] = bed + P[0];
+    f[5].values[k] = P[0] > scene_.at_rest_depth && sp < scene_.at_rest_speed ? 1.0 : 0.0;
+    f[6].values[k] = h_max;
+    f[7].values[k] = speed_max;
+    if constexpr (Model::n_outputs > 0) {
+      double o[Model::n_outputs];
+      s_.model().outputs(P, s_.slope(c), o);
+      for (int j = 0; j < Model::n_outputs; ++j) f[8 + j].values[k] = o[j];
+    }
+  }
 
- private:
   const CellStates<Model>& s_;
   const ChuteProfile& chute_;
   const Scene& scene_;
-  std::vector<double> own_[n_peaks];   // per cell of the solver
-  std::vector<double> copy_[n_peaks];  // the distributed root's: per cell of the whole mesh
+  std::vector<double> own_[n_peaks];  // per cell of the solver
   // fields(): h, velocity, speed, bed, surface, at_rest, h_max, speed_max, the model's; of every
   // cell, and of a piece's cells
   mutable std::vector<CellField> fields_, piece_fields_;

@@ -168,14 +168,13 @@ class Run {
         if (stop ||
             (opt_.stop_after_steps >= 0 && solver_->steps - steps_at_start >= opt_.stop_after_steps)) {
           sum_.interrupted = true;
-          gather();
-          on_root([&] { whole_vtu().write(base_ + "_interrupted.vtu", recorder_.fields()); });
+          const std::vector<CellField>& state = whole_fields();
+          on_root([&] { whole_vtu().write(base_ + "_interrupted.vtu", state); });
           write_checkpoint_file(next);
           break;
         }
         if (solver_->steps >= sc_.max_steps)
           throw RunFailure("reached max_steps = " + std::to_string(sc_.max_steps) + " at t = " + std::to_string(solver_->time) + " s");
-        gathered_ = false;
         const double dt = solver_->step(schedule_[next] - solver_->time);
         auto t0 = std::chrono::steady_clock::now();
         check_step(dt, schedule_[next]);
@@ -220,8 +219,8 @@ class Run {
       std::string lost;
       const bool was_writing = dist_ ? Ranks::max(static_cast<int>(writing_)) != 0 : writing_;
       try {
-        gather();
-        on_root([&] { whole_vtu().write(base_ + "_last_good.vtu", recorder_.fields()); });
+        const std::vector<CellField>& state = whole_fields();
+        on_root([&] { whole_vtu().write(base_ + "_last_good.vtu", state); });
       } catch (const std::exception& e) {
         lost += "; the last good state was not written (" + std::string(e.what()) + ")";
       }
@@ -238,10 +237,10 @@ class Run {
       throw RunFailure(failure + lost);
     }
     progress.finish();
-    const Totals end = totals();
+    const Totals end = totals(!loads_.empty() && !sum_.interrupted);
     if (!sum_.interrupted) {
-      gather();
-      on_root([&] { write_run_end(end); });
+      const std::vector<CellField> maps = whole_maps();
+      on_root([&] { write_run_end(end, maps); });
     }
     sum_.steps = solver_->steps;
     sum_.cell_steps = solver_->steps - steps_at_start > 0 ? (solver_->steps - steps_at_start) * mesh_.n_cells : 0;
@@ -309,39 +308,8 @@ class Run {
     if (first < Ranks::size()) rethrow(Ranks::broadcast(std::to_string(kind) + what, static_cast<int>(first)));
   }
 
-  // Distributed: the root's copy of every cell's state, primitives and peaks from their owners
-  // (before it writes them: CellStates); the other ranks send theirs. Serial: nothing.
-  void gather() {
-    if (!dist_ || gathered_) return;
-    gathered_ = true;
-    gather_send_.clear();
-    if (!root_) pack_owned_cells(gather_send_);
-    Ranks::gather(gather_send_, gathered_cells_);
-    if (!root_) return;
-    double record[cell_width];
-    for (const int c : decomposition_.owned_cells) {
-      pack_cell(c, record);
-      states_.set_copy(c, record, record + Model::n_cons);
-    }
-    for (int r = 1; r < Ranks::size(); ++r) {
-      const double* in = gathered_cells_.begin(r);
-      for (const int c : owned_by_[r]) {
-        states_.set_copy(c, in, in + Model::n_cons);
-        recorder_.set_copy(c, in + Model::n_cons + Model::n_prim);
-        in += cell_width;
-      }
-    }
-  }
-  // This rank's owned cells, cell by cell (gather, repartition): the state, the primitives, the peaks.
+  // a cell's record (each_cell, repartition): the state, the primitives, the peaks
   static constexpr int cell_width = Model::n_cons + Model::n_prim + FieldRecorder<Model>::n_peaks;
-  void pack_owned_cells(std::vector<double>& out) const {
-    out.resize(decomposition_.owned_cells.size() * cell_width);
-    double* at = out.data();
-    for (const int c : decomposition_.owned_cells) {
-      pack_cell(c, at);
-      at += cell_width;
-    }
-  }
   // owned cell c's record of cell_width
   void pack_cell(int c, double* at) const {
     const int l = states_.local(c);
@@ -513,7 +481,6 @@ class Run {
       for (int v = 0; v < Model::n_cons; ++v) solver_->mutable_cons(v)[l] = at[v];
       recorder_.set_peaks(l, at + Model::n_cons);
     };
-    gathered_ = false;
     // cells' records, ascending, into out: the runs of consecutive cells read at once
     auto read = [&](const std::vector<int>& cells, double* out) {
       for (std::size_t k = 0; k < cells.size();) {
@@ -958,18 +925,22 @@ class Run {
   // What the end of a run reports of every cell, in the whole mesh's order (distributed: the
   // root's; every rank calls it): the mass; the deposit's runout (the largest x with h >
   // front_depth), area (h > at_rest_depth) and volume; the largest speed; per probe its cell's
-  // largest depth and speed.
+  // largest depth and speed; with `settle`, every cell's depth and whether it is at rest (the
+  // obstacles' held and passed volumes: ObstacleLoads::settle_volumes).
   struct Totals {
     double mass = 0, runout = -INFINITY, area = 0, volume = 0, speed = 0;
     std::vector<double> probe_peaks;  // h_max, speed_max per probe
+    std::vector<double> depth;
+    std::vector<char> resting;
   };
-  Totals totals() {
+  Totals totals(bool settle = false) {
     Totals t;
     t.probe_peaks.resize(2 * probe_cells_.size());
     std::vector<std::pair<int, int>> probes;  // (cell, probe), by cell
     for (std::size_t p = 0; p < probe_cells_.size(); ++p) probes.push_back({probe_cells_[p], static_cast<int>(p)});
     std::sort(probes.begin(), probes.end());
     auto probe = probes.begin();
+    if (settle && (!dist_ || root_)) t.depth.resize(mesh_.n_cells), t.resting.resize(mesh_.n_cells);
     each_cell([&](int c, const double* record) {
       const double* peaks = record + Model::n_cons + Model::n_prim;
       for (; probe != probes.end() && probe->first == c; ++probe)
@@ -980,6 +951,11 @@ class Run {
       if (h > sc_.at_rest_depth) t.area += a;
       t.volume += h * a;
       t.speed = std::max(t.speed, peaks[1]);
+      if (!t.depth.empty()) {
+        const double* P = record + Model::n_cons;
+        t.depth[c] = P[0];
+        t.resting[c] = P[0] > sc_.at_rest_depth && std::hypot(P[1], P[2]) < sc_.at_rest_speed;
+      }
     });
     return t;
   }
@@ -987,17 +963,32 @@ class Run {
   void write_output() {
     if (!sc_.write_fields) return;
     if (dist_ && !opt_.gather_output) return write_pieces();
-    gather();
+    const std::vector<CellField>& fields = whole_fields();
     on_root([&] {
       writing_ = true;  // stays true when a write throws
       char name[64];
       std::snprintf(name, sizeof name, "_%04d.vtu", sum_.outputs_written);
       const std::string file = sc_.name + name;
-      whole_vtu().write((std::filesystem::path(dir_) / file).string(), recorder_.fields());
+      whole_vtu().write((std::filesystem::path(dir_) / file).string(), fields);
       pvd_->add(solver_->time, file);
       writing_ = false;
     });
     ++sum_.outputs_written;
+  }
+
+  // Every cell's output fields, or its hazard maps, in the whole mesh's order (distributed: the
+  // root's, from the owners a window at a time; every rank calls them)
+  const std::vector<CellField>& whole_fields() {
+    if (!dist_) return recorder_.fields();
+    return recorder_.fields(root_ ? mesh_.n_cells : 0, [&](auto&& put) {
+      each_cell([&](int c, const double* record) { put(c, record + Model::n_cons, record + Model::n_cons + Model::n_prim); });
+    });
+  }
+  std::vector<CellField> whole_maps() {
+    if (!dist_) return recorder_.map_fields();
+    return recorder_.map_fields(root_ ? mesh_.n_cells : 0, [&](auto&& put) {
+      each_cell([&](int c, const double* record) { put(c, record + Model::n_cons + Model::n_prim, model_.depth(record)); });
+    });
   }
 
   // The writer of outputs of the whole mesh (made at the first: distributed, the root alone writes them)
@@ -1034,15 +1025,14 @@ class Run {
   }
 
   // At the end: the hazard maps (docs/engineering.md) and the obstacles' summary.
-  void write_run_end(const Totals& end) {
+  void write_run_end(const Totals& end, std::vector<CellField> maps) {
     writing_ = true;
-    std::vector<CellField> maps = recorder_.map_fields();
     if (!(model_.force_density() > 0.0))  // the dry model without bulk_density: no pressures
       std::erase_if(maps, [](const CellField& f) { return f.name.find("pressure") != std::string::npos || f.name.starts_with("momentum"); });
     whole_vtu().write(base_ + "_maps.vtu", maps);
     sum_.maps = base_ + "_maps.vtu";
     if (!loads_.empty()) {
-      loads_.settle_volumes(sc_.at_rest_depth, sc_.at_rest_speed);
+      loads_.settle_volumes(end.depth, end.resting);
       sum_.obstacles = base_ + "_obstacles.csv";
       write_file_atomically(sum_.obstacles, loads_.summary());
     }
@@ -1204,7 +1194,6 @@ class Run {
   Decomposition decomposition_;
   std::unique_ptr<RankExchange> exchange_;
   std::vector<std::vector<int>> owned_by_;  // the root's: each rank's owned cells, ascending
-  bool gathered_ = false;                   // the root's copy holds every cell's current state (gather)
   long start_cell_steps_ = 0, start_steps_ = 0;  // the solver's counters at the start (or restart)
   long active_total_ = 0;                   // the step's active cells over the ranks
   double imbalance_ = 1.0;                  // the most active cells a rank owns over the mean

@@ -253,9 +253,9 @@ def restart_case(name, ckpt, message, scene=ok_scene):
     case(f"restart: {name}", run(scene, out, "--restart", ckpt), 2, message, out=out)
 
 
-HEAD = 8 + 3 * 8  # magic, hash, n_cells, n_cons
+HEAD = 8 + 4 * 8  # magic, hash, n_cells, n_cons, n_peaks (GRANFVC3, src/io/checkpoint.cpp)
 n_cells = struct.unpack_from("<Q", good, 16)[0]
-state_at = HEAD + 6 * 8 + 8  # time, outflow, steps, cell_steps, next, written; then the state's length
+state_at = HEAD + 6 * 8  # time, outflow, steps, cell_steps, next, written; then the cells' records
 restart_case("a directory", d, "is a directory")
 restart_case("not a checkpoint", write(os.path.join(d, "text.ckpt"), "hello"), "not a granfv checkpoint")
 restart_case("truncated", write(os.path.join(d, "trunc.ckpt"), good[:len(good) // 2], "wb"), "checksum")
@@ -267,8 +267,9 @@ restart_case("negative steps", craft("steps", lambda b: struct.pack_into("<q", b
 restart_case("state nan", craft("state_nan", lambda b: struct.pack_into("<d", b, state_at, math.nan)), "finite")
 restart_case("state inf", craft("state_inf", lambda b: struct.pack_into("<d", b, state_at + 8, math.inf)), "finite")
 restart_case("2^60 cells", craft("cells", lambda b: struct.pack_into("<Q", b, 16, 1 << 60)), "out of range")
-restart_case("2^62 array length", craft("length", lambda b: struct.pack_into("<Q", b, state_at - 8, 1 << 62)),
-             "wrong length")
+restart_case("2^62 peaks per cell", craft("peaks", lambda b: struct.pack_into("<Q", b, HEAD - 8, 1 << 62)),
+             "out of range")
+restart_case("one peak fewer per cell", craft("fewer", lambda b: struct.pack_into("<Q", b, HEAD - 8, 5)), "corrupt checkpoint")
 restart_case("another scene's hash", craft("hash", lambda b: struct.pack_into("<Q", b, 8, 12345)), "another scene")
 
 
