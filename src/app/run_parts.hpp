@@ -122,8 +122,6 @@ class FieldRecorder {
     if (own_[arrival][l] < 0.0) own_[arrival][l] = time;
   }
 
-  // Peak k of the whole mesh's cell c (the solver's: on a distributed rank, an owned cell)
-  double peak(int k, int c) const { return own_[k][s_.local(c)]; }
   // the solver's cell l's peaks, n_peaks values (a checkpoint, a repartition, a restart)
   void peaks(int l, double* out) const {
     for (int k = 0; k < n_peaks; ++k) out[k] = own_[k][l];
@@ -134,7 +132,7 @@ class FieldRecorder {
 
   // The hazard maps of count cells: the peaks, the first arrival and the current depth as the
   // deposit, the bed. each(put) calls put(c, peaks, depth) for every cell c (c < count) of the
-  // whole mesh: from the solver (maps(), serial), or a distributed root's from the owners.
+  // whole mesh: from the solver (map_fields(), serial), or a distributed root's from the owners.
   template <class Each>
   std::vector<CellField> map_fields(int count, Each&& each) const {
     std::vector<CellField> f;

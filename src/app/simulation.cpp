@@ -451,18 +451,12 @@ class Run {
       check_restart(ck);
       constexpr int B = Solver<Model>::block_cells;
       restart_weights_.assign((mesh_.n_cells + B - 1) / B, 1);
-      std::vector<double> window(static_cast<std::size_t>(window_cells) * kept_width);
-      for (int c0 = 0; c0 < mesh_.n_cells; c0 += window_cells) {
-        const int count = std::min(window_cells, mesh_.n_cells - c0);
-        reader_->cells(c0, count, window.data());
-        for (int k = 0; k < count; ++k) {
-          const double* record = &window[static_cast<std::size_t>(k) * kept_width];
-          for (int v = 0; v < kept_width; ++v)
-            if (!std::isfinite(record[v]))
-              throw InputError(opt_.restart, "", "corrupt checkpoint: it holds a value that is not a finite number");
-          restart_weights_[(c0 + k) / B] += record[0] > 0.0;
-        }
-      }
+      each_checkpoint_cell([&](int c, const double* record) {
+        for (int v = 0; v < kept_width; ++v)
+          if (!std::isfinite(record[v]))
+            throw InputError(opt_.restart, "", "corrupt checkpoint: it holds a value that is not a finite number");
+        restart_weights_[c / B] += record[0] > 0.0;
+      });
     });
     if (!dist_) return;
     ByteWriter out;
@@ -473,6 +467,16 @@ class Run {
   }
   // a cell's state and peaks (a checkpoint's record, a repartition's kept cells)
   static constexpr int kept_width = Model::n_cons + FieldRecorder<Model>::n_peaks;
+  // f(c, record) for every cell c of the restart's checkpoint in order, read window_cells at a time
+  template <class F>
+  void each_checkpoint_cell(F&& f) const {
+    std::vector<double> window(static_cast<std::size_t>(window_cells) * kept_width);
+    for (int c0 = 0; c0 < mesh_.n_cells; c0 += window_cells) {
+      const int count = std::min(window_cells, mesh_.n_cells - c0);
+      reader_->cells(c0, count, window.data());
+      for (int k = 0; k < count; ++k) f(c0 + k, static_cast<const double*>(&window[static_cast<std::size_t>(k) * kept_width]));
+    }
+  }
   // The solver's cells from the checkpoint's. Distributed: the root reads each rank's owned cells
   // (ascending), a run of consecutive cells at a time, and sends them, one rank at a time (a
   // ghost's state comes with the first exchange).
@@ -490,16 +494,7 @@ class Run {
         k = end;
       }
     };
-    std::vector<double> mine;
-    if (!dist_) {
-      for (int c0 = 0; c0 < mesh_.n_cells; c0 += window_cells) {
-        const int count = std::min(window_cells, mesh_.n_cells - c0);
-        mine.resize(static_cast<std::size_t>(count) * kept_width);
-        reader_->cells(c0, count, mine.data());
-        for (int k = 0; k < count; ++k) set(c0 + k, &mine[static_cast<std::size_t>(k) * kept_width]);
-      }
-      return;
-    }
+    if (!dist_) return each_checkpoint_cell(set);
     std::string message;
     Ranks::distribute(
         [&](int r, std::string& bytes) {
@@ -508,6 +503,7 @@ class Run {
         },
         message);
     const std::vector<int>& own = decomposition_.owned_cells;
+    std::vector<double> mine;
     const double* in;
     if (root_) {
       mine.resize(own.size() * kept_width);
