@@ -10,7 +10,7 @@ trap 'rm -rf "$work"' EXIT
 "$granfv" run "$src/tests/data/cap_on_plain_chute.toml" --set time.end=1.2 --out "$work/out" --quiet > "$work/run.log" 2>&1 \
   || { cat "$work/run.log"; exit 1; }
 "$src/tools/pvbatch" --no-display "$src/tests/cli/hazard_maps_check.py" "$work/out/cap_on_plain_chute.pvd" "$work/out/cap_on_plain_chute_maps.vtu" || exit 1
-# and tools/render draws the run (pvbatch under xvfb-run)
+# and tools/render draws the run (pvbatch on its own Xvfb: tools/pvbatch)
 "$src/tools/render" "$work/out/cap_on_plain_chute.pvd" --times 1.0 --out "$work/render" > "$work/render.log" 2>&1 \
   || { echo "FAIL tools/render: $(cat "$work/render.log")"; exit 1; }
 size=$(stat -c %s "$work/render/frame_0000.png" 2> /dev/null || echo 0)
