@@ -496,23 +496,20 @@ class Run {
     };
     if (!dist_) return each_checkpoint_cell(set);
     std::string message;
+    std::vector<double> records;  // (as doubles, not read through the message's chars)
     Ranks::distribute(
         [&](int r, std::string& bytes) {
-          bytes.resize(owned_by_[r].size() * kept_width * sizeof(double));
-          read(owned_by_[r], reinterpret_cast<double*>(bytes.data()));
+          records.resize(owned_by_[r].size() * kept_width);
+          read(owned_by_[r], records.data());
+          bytes.resize(records.size() * sizeof(double));
+          std::memcpy(bytes.data(), records.data(), bytes.size());
         },
         message);
     const std::vector<int>& own = decomposition_.owned_cells;
-    std::vector<double> mine;
-    const double* in;
-    if (root_) {
-      mine.resize(own.size() * kept_width);
-      read(own, mine.data());
-      in = mine.data();
-    } else {
-      in = reinterpret_cast<const double*>(message.data());
-    }
-    for (std::size_t k = 0; k < own.size(); ++k) set(region_->owned_local(own[k]), in + k * kept_width);
+    records.resize(own.size() * kept_width);
+    if (root_) read(own, records.data());
+    else std::memcpy(records.data(), message.data(), records.size() * sizeof(double));
+    for (std::size_t k = 0; k < own.size(); ++k) set(region_->owned_local(own[k]), &records[k * kept_width]);
   }
 
   // the probes' cells in the whole mesh (distributed: the root's, sent to every rank)
