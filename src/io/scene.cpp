@@ -294,7 +294,9 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
             continue;
           }
           const bool angle = std::string(p.unit) == " degrees";
-          sc.dry.basal_parameters[k] = model.number(p.key, p.low, p.high, p.unit) * (angle ? deg : 1.0);
+          const double value = std::isnan(p.default_value) ? model.number(p.key, p.low, p.high, p.unit)
+                                                            : model.number_or(p.key, p.default_value, p.low, p.high, p.unit);
+          sc.dry.basal_parameters[k] = value * (angle ? deg : 1.0);
         }
       });
   } else {

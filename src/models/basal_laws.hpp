@@ -7,11 +7,12 @@
 
 #include "models/basal/coulomb.hpp"
 #include "models/basal/pouliquen_forterre.hpp"
+#include "models/basal/samos_at.hpp"
 #include "models/basal/voellmy.hpp"
 
 namespace granfv {
 
-using BasalLaws = std::tuple<CoulombLaw, VoellmyLaw, PouliquenForterreLaw>;
+using BasalLaws = std::tuple<CoulombLaw, VoellmyLaw, PouliquenForterreLaw, SamosAtLaw>;
 constexpr int n_basal_laws = std::tuple_size_v<BasalLaws>;
 
 // Calls f.template operator()<Law>() for the law of this index (0 <= index < n_basal_laws).

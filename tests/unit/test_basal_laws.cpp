@@ -41,6 +41,9 @@ Solver<DryModel> uniform_layer(const DryModel::Parameters& p, double zeta, doubl
   return s;
 }
 
+// samosAT with AvaFrame's constants (Rs0 0.222, kappa 0.43, R 0.05 m, B 4.13)
+DryModel::Parameters samos_at(double delta) { return law("samos_at", delta, {0.222, 0.43, 0.05, 4.13}); }
+
 double speed_of_cell(const Solver<DryModel>& s, int c) {
   double P[3];
   s.primitive(c, P);
@@ -60,7 +63,7 @@ TEST(BasalLaws, NeverReverseNorStartMotion) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0), H(1e-4, 0.2);
   for (const auto& p : {law("coulomb", 20 * deg, {}), law("voellmy", 20 * deg, {400.0}),
-                        law("pouliquen_forterre", 20 * deg, {32 * deg, 0.136, 1e-3})}) {
+                        law("pouliquen_forterre", 20 * deg, {32 * deg, 0.136, 1e-3}), samos_at(20 * deg)}) {
     const DryModel m(p);
     for (int k = 0; k < 2000; ++k) {
       const double h = H(rng), dt = 0.01 * (1 + U(rng));
@@ -108,10 +111,36 @@ TEST(BasalLaws, PouliquenForterreLayerReachesItsTerminalFroudeNumber) {
   for (int c = 0; c < s.n_cells(); ++c) ASSERT_NEAR(speed_of_cell(s, c), terminal, 1e-9 * terminal);
 }
 
+TEST(BasalLaws, SamosAtLayerReachesItsTerminalVelocity) {
+  // g h sin = mu N (1 + Rs0 N / (Rs0 N + X)) + X / C², X = u², N = g cos h: with A = g h sin - mu N
+  // a quadratic, X² / C² - (A - Rs0 N / C²) X - Rs0 N (A - mu N) = 0, of one positive root
+  // (thin layers: they approach their terminal speed within seconds, over a time scale h C² / 2u)
+  const double zeta = 35 * deg, mu = 0.155, h = 0.1, g = 9.81;
+  const double N = g * std::cos(zeta) * h, A = g * h * std::sin(zeta) - mu * N;
+  const double C = std::log(h / 0.05) / 0.43 + 4.13, rs0 = 0.222;
+  const double p = A - rs0 * N / (C * C), X = 0.5 * C * C * (p + std::sqrt(p * p + 4 * rs0 * N * (A - mu * N) / (C * C)));
+  const double terminal = std::sqrt(X);
+  const auto s = uniform_layer(samos_at(std::atan(mu)), zeta, h, 0.0, 12.0);
+  for (int c = 0; c < s.n_cells(); ++c) ASSERT_NEAR(speed_of_cell(s, c), terminal, 1e-9 * terminal);
+  // a thin layer (h < R: ln(h/R) taken as 0, C = B) reaches its own
+  const double h2 = 0.02, N2 = g * std::cos(zeta) * h2, A2 = g * h2 * std::sin(zeta) - mu * N2, B = 4.13;
+  const double p2 = A2 - rs0 * N2 / (B * B);
+  const double terminal2 = std::sqrt(0.5 * B * B * (p2 + std::sqrt(p2 * p2 + 4 * rs0 * N2 * (A2 - mu * N2) / (B * B))));
+  const auto thin = uniform_layer(samos_at(std::atan(mu)), zeta, h2, 0.0, 6.0);
+  ASSERT_NEAR(speed_of_cell(thin, 0), terminal2, 1e-9 * terminal2);
+}
+
+TEST(BasalLaws, SamosAtHoldsALayerUntilThePullExceedsTwiceItsCoulombPart) {
+  // at rest the Coulomb part is 2 mu N: a layer at rest on tan(zeta) = 1.9 mu stays, at 2.1 mu it starts
+  const double mu = 0.2;
+  EXPECT_EQ(speed_of_cell(uniform_layer(samos_at(std::atan(mu)), std::atan(1.9 * mu), 0.5, 0.0, 1.0), 0), 0.0);
+  EXPECT_GT(speed_of_cell(uniform_layer(samos_at(std::atan(mu)), std::atan(2.1 * mu), 0.5, 0.0, 1.0), 0), 0.01);
+}
+
 TEST(BasalLaws, EachLawStopsALayerExactlyBelowItsFrictionAngle) {
   // 1 m/s on 15 degrees, friction angle 20: every law decelerates it to exactly zero, and it stays
   for (const auto& p : {law("coulomb", 20 * deg, {}), law("voellmy", 20 * deg, {400.0}),
-                        law("pouliquen_forterre", 20 * deg, {32 * deg, 0.136, 1e-3})}) {
+                        law("pouliquen_forterre", 20 * deg, {32 * deg, 0.136, 1e-3}), samos_at(20 * deg)}) {
     const auto s = uniform_layer(p, 15 * deg, 0.01, 1.0, 3.0);
     for (int c = 0; c < s.n_cells(); ++c) {
       ASSERT_EQ(s.cons(1)[c], 0.0) << "law " << p.basal_law;

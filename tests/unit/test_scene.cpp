@@ -135,8 +135,16 @@ TEST(Scene, BasalLawsAndTheirKeys) {
       "pf.toml", with("basal_law = \"pouliquen_forterre\"\nfast_friction_angle = 32\npouliquen_beta = 0.136\npouliquen_length = 0.001")));
   EXPECT_NEAR(pf.dry.basal_parameters[0], 32 * M_PI / 180, 1e-15);  // degrees in, radians held
   EXPECT_EQ(read_scene(write_scene("coulomb.toml", good)).dry.basal_law, 0);
-  EXPECT_NE(error_of(with("basal_law = \"glue\"")).find("[model] basal_law: unknown law \"glue\" (expected one of coulomb, voellmy, pouliquen_forterre)"),
+  std::string laws;  // the table's names, in its order
+  for (int i = 0; i < n_basal_laws; ++i) with_basal_law(i, [&]<class Law>() { laws += (laws.empty() ? "" : ", ") + std::string(Law::name); });
+  EXPECT_NE(error_of(with("basal_law = \"glue\"")).find("[model] basal_law: unknown law \"glue\" (expected one of " + laws + ")"),
             std::string::npos) << error_of(with("basal_law = \"glue\""));
+  // a law's parameter with a default may be left out (samosAT's constants), and its range holds
+  const Scene samos = read_scene(write_scene("samos.toml", with("basal_law = \"samos_at\"\nsamos_roughness = 0.1")));
+  EXPECT_EQ(samos.dry.basal_law, basal_law_index("samos_at"));
+  EXPECT_EQ(samos.dry.basal_parameters[0], 0.222);
+  EXPECT_EQ(samos.dry.basal_parameters[2], 0.1);
+  EXPECT_NE(error_of(with("basal_law = \"samos_at\"\nsamos_kappa = -1")).find("[model] samos_kappa"), std::string::npos);
   EXPECT_NE(error_of(with("basal_law = \"voellmy\"")).find("[model] turbulence_coefficient: missing"), std::string::npos)
       << error_of(with("basal_law = \"voellmy\""));
   EXPECT_NE(error_of(with("turbulence_coefficient = 400")).find("is a parameter of the voellmy law, not of coulomb"), std::string::npos)

@@ -5,6 +5,7 @@
 // and stops it exactly where the law allows rest. T: double or a Batch of cells.
 #pragma once
 #include <array>
+#include <limits>
 
 namespace granfv {
 
@@ -12,6 +13,7 @@ struct BasalParameter {
   const char* key;   // the [model] key
   const char* unit;  // for messages; " degrees": read in degrees, held in radians
   double low, high;  // the range the scene may give
+  double default_value = std::numeric_limits<double>::quiet_NaN();  // NaN: the scene must give it
 };
 
 struct BasalContext {
