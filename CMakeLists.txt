@@ -32,6 +32,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)  # the stop signals' thread (common/interrupt.cpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the stability analysis (verification/stability.cpp)
+find_package(GDAL CONFIG REQUIRED)  # real terrain: DEMs, GIS vector files, GeoTIFF maps (src/terrain/)
 if(GRANFV_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
@@ -71,7 +72,15 @@ add_library(granfv_core
   src/verification/exact.cpp
   src/verification/cases.cpp
   src/verification/consistency.cpp
-  src/verification/stability.cpp)
+  src/verification/stability.cpp
+  src/terrain/gdal_session.cpp
+  src/terrain/raster.cpp
+  src/terrain/vector_file.cpp
+  src/terrain/aimec.cpp
+  src/terrain/site.cpp
+  src/terrain/rasterize.cpp
+  src/app/aimec_command.cpp
+  src/app/terrain_command.cpp)
 target_include_directories(granfv_core PUBLIC src)
 # the sweep makes its chart with the source tree's tools/sweep_chart.py
 set_source_files_properties(src/app/sweep.cpp PROPERTIES COMPILE_DEFINITIONS GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -83,7 +92,7 @@ endif()
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
 target_include_directories(granfv_core PRIVATE ${METIS_INCLUDE_DIR})
-target_link_libraries(granfv_core PUBLIC Gmsh::Gmsh ${VTK_LIBRARIES} tomlplusplus::tomlplusplus ${METIS_LIBRARY} Eigen3::Eigen Threads::Threads)
+target_link_libraries(granfv_core PUBLIC Gmsh::Gmsh ${VTK_LIBRARIES} tomlplusplus::tomlplusplus ${METIS_LIBRARY} Eigen3::Eigen Threads::Threads GDAL::GDAL)
 if(GRANFV_OPENMP)
   target_link_libraries(granfv_core PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -27,6 +27,8 @@
 #include <omp.h>
 #endif
 
+#include "app/aimec_command.hpp"
+#include "app/terrain_command.hpp"
 #include "app/simulation.hpp"
 #include "app/sweep.hpp"
 #include "common/error.hpp"
@@ -488,6 +490,41 @@ int run_command(int argc, char** argv) {
   bench->add_option("--threads", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::Range(0, 4096));
   bench->add_option("--json", bench_json, "also write the result as JSON");
 
+  auto* aimec = app.add_subcommand("aimec", "two runs' peak rasters compared along the avalanche path (docs/terrain.md)");
+  AimecCommand aimec_command;
+  aimec->add_option("--dem", aimec_command.dem, "the DEM (any raster GDAL reads)")->required();
+  aimec->add_option("--path", aimec_command.path, "the path line (shapefile, GeoJSON, ...)")->required();
+  aimec->add_option("--split", aimec_command.split, "the split point: the runout area starts past it");
+  aimec->add_option("--reference", aimec_command.reference, "the reference's files: PREFIX_ppr.tif or .asc (and _pft, _pfv)")
+      ->required();
+  aimec->add_option("--simulation", aimec_command.simulation, "the compared run's files, the same way")->required();
+  aimec->add_option("--width", aimec_command.options.domain_width, "the grid's width across the path [m]")
+      ->check(CLI::Range(1.0, 1e6));
+  aimec->add_option("--cell-size", aimec_command.options.cell_size, "the grid's spacing [m] (default: the reference's cells)")
+      ->check(CLI::Range(0.01, 1e4));
+  aimec->add_option("--threshold", aimec_command.options.threshold, "the affected area's ppr [kPa]")->check(CLI::Range(0.0, 1e6));
+  aimec->add_option("--runout-angle", aimec_command.options.runout_area_angle, "the runout area's slope [deg] (with --split)")
+      ->check(CLI::Range(0.0, 90.0));
+  aimec->add_option("--sections-csv", aimec_command.sections_csv, "write each section's values");
+  aimec->add_option("--summary-csv", aimec_command.summary_csv, "write the table as key,reference,simulation");
+
+  auto* terrain = app.add_subcommand("mesh-terrain", "mesh a real site: a DEM, its domain and releases (docs/terrain.md)");
+  TerrainMeshCommand terrain_command;
+  SiteSpec& site = terrain_command.site;
+  terrain->add_option("--dem", site.dem, "the DEM (any raster GDAL reads)")->required();
+  terrain->add_option("--domain", site.domain, "the domain polygon (default: all of the DEM's data)");
+  terrain->add_option("--corridor", site.corridor, "a path line: the domain is the DEM's data along it");
+  terrain->add_option("--corridor-width", site.corridor_width, "the corridor's width [m]")->check(CLI::Range(1.0, 1e6));
+  terrain->add_option("--release", site.release, "the release polygons (shapefile, GeoJSON, GeoPackage, ...)");
+  terrain->add_option("--release-thickness", site.release_thickness, "[m], normal to the slope (default: each feature's thickness)")
+      ->check(CLI::Range(1e-6, 1e3));
+  terrain->add_option("--size", site.size, "triangle size [m]")->required()->check(CLI::Range(0.01, 1e5));
+  terrain->add_option("--release-size", site.release_size, "triangle size on the releases [m] (default: --size)")
+      ->check(CLI::Range(0.01, 1e5));
+  terrain->add_option("-o,--output", terrain_command.msh_out, "the .msh to write (the bed as z)")->required();
+  terrain->add_option("--release-tif", terrain_command.release_tif, "also write the release thickness as a GeoTIFF on the DEM's grid");
+  terrain->add_option("--max-triangles", limits.max_triangles, "the most triangles a mesh may have")->check(CLI::Range(1, 2000000000));
+
   auto* verify = app.add_subcommand("verify", "run a verification case against its exact solution (docs/accuracy.md)");
   std::string verify_case, verify_variant = verification::variants().front().name;
   double verify_size = 0;
@@ -553,6 +590,8 @@ int run_command(int argc, char** argv) {
       return 0;
     }
     if (*info) return command_info(info_path);
+    if (*aimec) return command_aimec(aimec_command);
+    if (*terrain) return command_mesh_terrain(terrain_command);
     if (*partition) return command_partition(partition_path, partition_parts, partition_cells);
     if (*stability) return command_stability(stability_scene, stability_depths, stability_slope);
     if (*sweep) {

@@ -3,10 +3,12 @@
 #include <gmsh.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "common/error.hpp"
 #include "common/files.hpp"
@@ -267,6 +269,63 @@ RawMesh mesh_rectangle(double x0, double x1, double y0, double y1, double size, 
   RawMesh raw = extract("rectangle");
   if (bed)
     for (auto& n : raw.nodes) n[2] = bed(n[0], n[1]);
+  return raw;
+}
+
+RawMesh mesh_outline(const std::vector<std::array<double, 2>>& outline, const std::function<double(double, double)>& size,
+                     const std::function<double(double, double)>& bed, const std::string& boundary_name,
+                     const std::string& source, const std::string& msh_out) {
+  std::vector<std::array<double, 2>> ring = outline;
+  if (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+  if (ring.size() < 3) throw InputError(source, "", "the domain's outline has fewer than three points");
+  GmshSession session({});
+  RawMesh raw;
+  try {
+    gmsh::model::add("outline");
+    namespace geo = gmsh::model::geo;
+    std::vector<int> points, lines;
+    for (const auto& p : ring) points.push_back(geo::addPoint(p[0], p[1], 0.0));
+    for (std::size_t i = 0; i < points.size(); ++i) lines.push_back(geo::addLine(points[i], points[(i + 1) % points.size()]));
+    const int surface = geo::addPlaneSurface({geo::addCurveLoop(lines)});
+    geo::synchronize();
+    gmsh::model::setPhysicalName(1, gmsh::model::addPhysicalGroup(1, lines), boundary_name);
+    gmsh::model::setPhysicalName(2, gmsh::model::addPhysicalGroup(2, {surface}), "domain");
+    // the sizes come from the callback alone
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+    gmsh::option::setNumber("Mesh.Algorithm", 6);
+    gmsh::model::mesh::setSizeCallback([&](int, int, double x, double y, double) { return size(x, y); });
+    gmsh::model::mesh::generate(2);
+    std::vector<std::size_t> tags;
+    std::vector<double> coords, params;
+    gmsh::model::mesh::getNodes(tags, coords, params, -1, -1, false, false);
+    for (std::size_t i = 0; i < tags.size(); ++i) {
+      const double x = coords[3 * i], y = coords[3 * i + 1], z = bed(x, y);
+      if (!std::isfinite(z)) {
+        std::ostringstream where;
+        where.precision(10);
+        where << "has no bed elevation at (" << x << ", " << y << "), a node of the mesh";
+        throw InputError(source, "", where.str());
+      }
+      gmsh::model::mesh::setNode(tags[i], {x, y, z}, {});
+    }
+    raw = extract(source);
+    if (raw.triangles.size() > mesh_limits().max_triangles)
+      throw InputError(source, "", "the mesh has " + std::to_string(raw.triangles.size()) +
+                                       " triangles, more than the limit of " + std::to_string(mesh_limits().max_triangles) +
+                                       " (--max-triangles)");
+    if (!msh_out.empty()) {
+      // gmsh takes the format from the extension: the temporary keeps .msh
+      const auto out = std::filesystem::path(msh_out);
+      const std::string tmp = (out.parent_path() / ("." + out.stem().string() + ".part.msh")).string();
+      gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+      gmsh::write(tmp);
+      commit_file(tmp, msh_out);
+    }
+  } catch (const std::string& e) {  // gmsh's own
+    throw InputError(source, "", "gmsh failed to mesh the domain: " + gmsh_error());
+  }
   return raw;
 }
 

@@ -32,6 +32,16 @@ void show_gmsh_errors(bool on);
 RawMesh mesh_geo_in_process(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_tmp,
                             double msh_version);
 
+// Meshes the plane region inside `outline` (a closed ring of (x, y) points; its last point may
+// repeat its first) with triangles of about size(x, y) [m]: the outline is one boundary named
+// boundary_name, the surface the region "domain", and each node's third coordinate is bed(x, y).
+// Writes the mesh (.msh 4.1, the bed as z) to msh_out through a temporary name when it is not
+// empty. Refuses (InputError naming source) a mesh over the --max-triangles limit, or a node
+// where bed is not finite (a DEM without data there).
+RawMesh mesh_outline(const std::vector<std::array<double, 2>>& outline, const std::function<double(double, double)>& size,
+                     const std::function<double(double, double)>& bed, const std::string& boundary_name,
+                     const std::string& source, const std::string& msh_out = "");
+
 // Either of the above, by the file's extension.
 RawMesh load_mesh(const std::string& path, const GeoParameters& parameters = {});
 

@@ -1,0 +1,237 @@
+#include "terrain/site.hpp"
+
+#include <gdal_alg.h>
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "mesh/gmsh_io.hpp"
+#include "mesh/mesh_process.hpp"
+#include "terrain/gdal_session.hpp"
+
+namespace granfv {
+
+namespace {
+
+using Geometry = std::unique_ptr<OGRGeometry>;
+
+std::string at_point(double x, double y) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "(" << x << ", " << y << ")";
+  return s.str();
+}
+
+OGRPolygon polygon_of(const Shape& shape, bool outer_only) {
+  OGRPolygon poly;
+  for (std::size_t r = 0; r < (outer_only ? 1 : shape.parts.size()); ++r) {
+    OGRLinearRing ring;
+    for (const auto& p : shape.parts[r]) ring.addPoint(p.x, p.y);
+    poly.addRing(&ring);
+  }
+  return poly;
+}
+
+// The largest polygon of a geometry (a polygon, or a part of a multipolygon), without holes.
+Geometry largest_part(const OGRGeometry* g) {
+  const OGRPolygon* best = nullptr;
+  double best_area = 0.0;
+  const auto consider = [&](const OGRGeometry* part) {
+    if (wkbFlatten(part->getGeometryType()) != wkbPolygon) return;
+    const OGRPolygon* p = part->toPolygon();
+    if (p->get_Area() > best_area) best = p, best_area = p->get_Area();
+  };
+  if (!g) return nullptr;
+  const auto type = wkbFlatten(g->getGeometryType());
+  if (type == wkbMultiPolygon || type == wkbGeometryCollection)
+    for (const OGRGeometry* part : *g->toGeometryCollection()) consider(part);
+  else
+    consider(g);
+  if (!best || !best->getExteriorRing()) return nullptr;
+  auto out = std::make_unique<OGRPolygon>();
+  out->addRingDirectly(best->getExteriorRing()->clone());
+  return out;
+}
+
+// The outline of the DEM's data: its valid cells polygonized (GDALPolygonize), the largest part.
+Geometry data_outline(const Raster& dem, const std::string& path) {
+  GdalSession gdal;
+  GDALDriver* raster_driver = GetGDALDriverManager()->GetDriverByName("MEM");
+  GDALDriver* vector_driver = GetGDALDriverManager()->GetDriverByName("Memory");
+  if (!raster_driver || !vector_driver) throw InputError(path, "", "GDAL lacks its in-memory drivers");
+  std::unique_ptr<GDALDataset> mask(raster_driver->Create("", dem.grid.columns, dem.grid.rows, 1, GDT_Byte, nullptr));
+  double t[6] = {dem.grid.west, dem.grid.cell_x, 0.0, dem.grid.north, 0.0, -dem.grid.cell_y};
+  mask->SetGeoTransform(t);
+  std::vector<std::uint8_t> valid(dem.values.size());
+  for (std::size_t k = 0; k < valid.size(); ++k) valid[k] = std::isnan(dem.values[k]) ? 0 : 1;
+  GDALRasterBand* band = mask->GetRasterBand(1);
+  if (band->RasterIO(GF_Write, 0, 0, dem.grid.columns, dem.grid.rows, valid.data(), dem.grid.columns, dem.grid.rows,
+                     GDT_Byte, 0, 0) != CE_None)
+    throw InputError(path, "", "cannot outline its data: " + gdal.last_error());
+  std::unique_ptr<GDALDataset> vectors(vector_driver->Create("", 0, 0, 0, GDT_Unknown, nullptr));
+  OGRLayer* layer = vectors->CreateLayer("data", nullptr, wkbPolygon, nullptr);
+  OGRFieldDefn field("valid", OFTInteger);
+  layer->CreateField(&field);
+  if (GDALPolygonize(band, band, layer, 0, nullptr, nullptr, nullptr) != CE_None)
+    throw InputError(path, "", "cannot outline its data: " + gdal.last_error());
+  Geometry best;
+  layer->ResetReading();
+  while (std::unique_ptr<OGRFeature> f{layer->GetNextFeature()}) {
+    Geometry part = largest_part(f->GetGeometryRef());
+    if (part && (!best || part->toPolygon()->get_Area() > best->toPolygon()->get_Area())) best = std::move(part);
+  }
+  if (!best) throw InputError(path, "", "has no cell with data");
+  return best;
+}
+
+// Every file in the DEM's CRS; the site takes the first CRS named.
+void require_same_crs(Site& site, const std::string& dem_path, const ShapeFile& file) {
+  if (!same_crs(site.crs_wkt, file.crs_wkt))
+    throw InputError(file.path, "", "its CRS is not the DEM's (" + dem_path + "): reproject one of them");
+  if (site.crs_wkt.empty()) site.crs_wkt = file.crs_wkt;
+}
+
+// A point of `outside` (a difference of two geometries), for a message.
+std::string some_point(const OGRGeometry* outside) {
+  OGRPoint p;
+  if (outside && !outside->IsEmpty() && outside->Centroid(&p) == OGRERR_NONE) return " near " + at_point(p.getX(), p.getY());
+  return "";
+}
+
+double distance_to_segment(MapPoint p, MapPoint a, MapPoint b) {
+  const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
+}
+
+}  // namespace
+
+Site read_site(const SiteSpec& spec) {
+  if (!(spec.size > 0.0)) throw InputError(spec.dem, spec.key_prefix + "size", "expected a triangle size > 0 m");
+  if (spec.release_size < 0.0) throw InputError(spec.dem, spec.key_prefix + "release-size", "expected a size >= 0 m");
+  Site site;
+  site.dem = read_raster(spec.dem, "the DEM");
+  site.crs_wkt = site.dem.grid.crs_wkt;
+  const double cell = std::max(site.dem.grid.cell_x, site.dem.grid.cell_y);
+  GdalSession gdal;
+  const Geometry data = data_outline(site.dem, spec.dem);
+  // 1.5 cells inside the data, so that the bed's bilinear interpolation has four cells everywhere
+  Geometry inner = largest_part(Geometry(data->Buffer(-1.5 * cell)).get());
+  if (!inner) throw InputError(spec.dem, "", "its data is too narrow to hold a domain (under three cells wide)");
+
+  Geometry domain;
+  if (!spec.domain.empty()) {
+    const ShapeFile file = read_shapes(spec.domain, ShapeKind::polygon, "the domain polygon");
+    require_same_crs(site, spec.dem, file);
+    if (file.shapes.size() != 1) throw InputError(spec.domain, "", "holds " + std::to_string(file.shapes.size()) + " polygons, expected one domain");
+    const OGRPolygon given = polygon_of(file.shapes[0], true);
+    if (!given.Within(data.get())) {
+      const Geometry outside(given.Difference(data.get()));
+      throw InputError(spec.domain, "", "the domain reaches where the DEM has no data or past its edge" +
+                                            some_point(outside.get()) + " (" + spec.dem + ")");
+    }
+    domain = largest_part(Geometry(given.Intersection(inner.get())).get());
+  } else if (!spec.corridor.empty()) {
+    if (!(spec.corridor_width > 0.0)) throw InputError(spec.corridor, spec.key_prefix + "corridor-width", "expected a width > 0 m");
+    const ShapeFile file = read_shapes(spec.corridor, ShapeKind::line, "the corridor's path line");
+    require_same_crs(site, spec.dem, file);
+    OGRLineString line;
+    for (const auto& p : file.shapes[0].parts[0]) line.addPoint(p.x, p.y);
+    const Geometry band(line.Buffer(0.5 * spec.corridor_width));
+    domain = largest_part(Geometry(band->Intersection(inner.get())).get());
+  } else {
+    domain = std::move(inner);
+  }
+  if (!domain || domain->toPolygon()->get_Area() <= 0.0)
+    throw InputError(spec.domain.empty() ? spec.dem : spec.domain, "", "the domain has no area on the DEM's data");
+  // edges no shorter than about a triangle: the outline of cells would give one per cell edge
+  domain = largest_part(Geometry(domain->SimplifyPreserveTopology(std::min(0.5 * spec.size, cell))).get());
+  const OGRLinearRing* ring = domain->toPolygon()->getExteriorRing();
+  for (int i = 0; i < ring->getNumPoints(); ++i) site.outline.push_back({ring->getX(i), ring->getY(i)});
+  if (ring_area(site.outline) < 0) std::reverse(site.outline.begin(), site.outline.end());
+  site.domain_area = std::abs(ring_area(site.outline));
+
+  if (!spec.release.empty()) {
+    const ShapeFile file = read_shapes(spec.release, ShapeKind::polygon, "the release areas");
+    require_same_crs(site, spec.dem, file);
+    for (std::size_t i = 0; i < file.shapes.size(); ++i) {
+      const auto where = "feature " + std::to_string(file.shapes[i].feature);
+      const OGRPolygon release = polygon_of(file.shapes[i], false);
+      if (!release.Within(domain.get())) {
+        const Geometry outside(release.Difference(domain.get()));
+        throw InputError(spec.release, where, "the release reaches outside the domain (the DEM's data" +
+                                                  std::string(spec.domain.empty() ? "" : " and the domain polygon") + ")" +
+                                                  some_point(outside.get()));
+      }
+      double thickness = 0.0;
+      if (spec.release_thickness) {
+        thickness = *spec.release_thickness;
+      } else if (const auto v = file.number(i, "thickness")) {
+        thickness = *v;
+      } else {
+        throw InputError(spec.release, where, "has no 'thickness' attribute: give the release thickness (" +
+                                                  spec.key_prefix + "release-thickness) or the attribute");
+      }
+      if (!(thickness > 0.0 && thickness < 1000.0))
+        throw InputError(spec.release, where, "a release thickness of " + std::to_string(thickness) + " m: expected 0 < h < 1000 m");
+      site.releases.push_back(file.shapes[i]);
+      site.release_thickness.push_back(thickness);
+    }
+  }
+  return site;
+}
+
+double estimated_triangles(const Site& site, const SiteSpec& spec) {
+  const double equilateral = std::sqrt(3.0) / 4.0;
+  const double fine = spec.release_size > 0 ? spec.release_size : spec.size;
+  double release_area = 0.0;
+  for (const auto& r : site.releases) release_area += std::abs(ring_area(r.parts[0]));
+  release_area = std::min(release_area, site.domain_area);
+  return (site.domain_area - release_area) / (equilateral * spec.size * spec.size) +
+         release_area / (equilateral * fine * fine);
+}
+
+RawMesh mesh_site(const Site& site, const SiteSpec& spec, const std::string& msh_out) {
+  const std::string source = spec.domain.empty() ? spec.dem : spec.domain;
+  const double estimate = estimated_triangles(site, spec);
+  if (estimate > static_cast<double>(mesh_limits().max_triangles))
+    throw InputError(source, "", "the sizes ask for about " + std::to_string(static_cast<long long>(estimate)) +
+                                     " triangles, more than the limit of " + std::to_string(mesh_limits().max_triangles) +
+                                     " (--max-triangles): a larger size, or a smaller domain");
+  const double fine = spec.release_size > 0 ? spec.release_size : spec.size;
+  const double transition = 3.0 * spec.size;
+  // the size grows linearly from `fine` on the releases to `size` at `transition` from them
+  const auto size = [&](double x, double y) {
+    if (fine >= spec.size || site.releases.empty()) return spec.size;
+    double d = transition;
+    for (const auto& r : site.releases) {
+      if (inside_polygon(r, x, y)) return fine;
+      for (const auto& ring : r.parts)
+        for (std::size_t i = 0; i + 1 < ring.size(); ++i) d = std::min(d, distance_to_segment({x, y}, ring[i], ring[i + 1]));
+    }
+    return fine + (spec.size - fine) * d / transition;
+  };
+  std::vector<std::array<double, 2>> outline;
+  for (const auto& p : site.outline) outline.push_back({p.x, p.y});
+  const auto bed = [&](double x, double y) { return site.dem.bilinear(x, y); };
+  return mesh_outline(outline, size, bed, "outflow", spec.dem, msh_out);
+}
+
+std::vector<double> release_depths(const Site& site, const Mesh& mesh) {
+  std::vector<double> h(static_cast<std::size_t>(mesh.n_cells), 0.0);
+  for (int c = 0; c < mesh.n_cells; ++c)
+    for (std::size_t r = 0; r < site.releases.size(); ++r)
+      if (inside_polygon(site.releases[r], mesh.centroid_x[c], mesh.centroid_y[c])) {
+        h[c] = site.release_thickness[r];
+        break;
+      }
+  return h;
+}
+
+}  // namespace granfv

@@ -1,0 +1,55 @@
+// A real site (docs/terrain.md): the DEM, the domain to mesh on it and the release areas, read
+// through GDAL and checked together (one CRS, the domain on data, the releases inside it), then
+// meshed in plan view by gmsh, finer on the releases, with the DEM as the bed.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+#include "terrain/raster.hpp"
+#include "terrain/vector_file.hpp"
+
+namespace granfv {
+
+struct SiteSpec {
+  std::string dem;               // any raster GDAL reads
+  std::string domain;            // a polygon file; "" (and no corridor): all of the DEM's data
+  std::string corridor;          // a path line: the domain is the DEM's data within corridor_width / 2 of it
+  double corridor_width = 0.0;   // [m]
+  std::string release;           // release polygons ("" for none)
+  std::optional<double> release_thickness;  // [m] normal to the slope; else each feature's `thickness`
+  double size = 0.0;             // triangle size away from the releases [m]
+  double release_size = 0.0;     // on the releases, growing to `size` over 3 * size around them (0: size)
+  std::string key_prefix = "--";  // how messages name the settings: "--" for options, "[terrain] " in a scene
+};
+
+struct Site {
+  Raster dem;
+  std::string crs_wkt;                // the DEM's CRS, else the first vector file's ("" if none names one)
+  std::vector<MapPoint> outline;      // the domain, closed, counter-clockwise
+  std::vector<Shape> releases;        // inside the domain
+  std::vector<double> release_thickness;  // per release [m], normal to the slope
+  double domain_area = 0.0;           // in plan [m²]
+};
+
+// Reads and checks the site. Throws InputError naming the file and the fault: a file GDAL cannot
+// read, CRSs that disagree, a domain that reaches the DEM's nodata cells or past its edge, a
+// release outside the domain, a release without a thickness (no `thickness` attribute and none
+// given), a domain or release of no area.
+Site read_site(const SiteSpec& spec);
+
+// The triangles a mesh of the site would have (from the areas and sizes: the estimate that lets
+// a request for 10^8 triangles be refused before meshing).
+double estimated_triangles(const Site& site, const SiteSpec& spec);
+
+// Meshes the site's domain (boundary "outflow", region "domain"), nodes at the DEM's elevation;
+// writes msh_out when not empty. InputError when the estimate or the mesh exceeds the
+// --max-triangles limit, or a node falls where the DEM has no data.
+RawMesh mesh_site(const Site& site, const SiteSpec& spec, const std::string& msh_out = "");
+
+// The slope-normal release thickness of each cell of a mesh of the site: the thickness of the
+// release that holds its centroid, 0 outside the releases.
+std::vector<double> release_depths(const Site& site, const Mesh& mesh);
+
+}  // namespace granfv
