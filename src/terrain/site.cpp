@@ -90,11 +90,11 @@ Geometry data_outline(const Raster& dem, const std::string& path) {
   return best;
 }
 
-// Every file in the DEM's CRS; the site takes the first CRS named.
-void require_same_crs(Site& site, const std::string& dem_path, const ShapeFile& file) {
+// Every file in one CRS: the DEM's, else the first file's that names one (crs_source).
+void require_same_crs(Site& site, std::string& crs_source, const ShapeFile& file) {
   if (!same_crs(site.crs_wkt, file.crs_wkt))
-    throw InputError(file.path, "", "its CRS is not the DEM's (" + dem_path + "): reproject one of them");
-  if (site.crs_wkt.empty()) site.crs_wkt = file.crs_wkt;
+    throw InputError(file.path, "", "its CRS is not that of " + crs_source + ": reproject one of them");
+  if (site.crs_wkt.empty() && !file.crs_wkt.empty()) site.crs_wkt = file.crs_wkt, crs_source = file.path;
 }
 
 // A point of `outside` (a difference of two geometries), for a message.
@@ -118,6 +118,7 @@ Site read_site(const SiteSpec& spec) {
   Site site;
   site.dem = read_raster(spec.dem, "the DEM");
   site.crs_wkt = site.dem.grid.crs_wkt;
+  std::string crs_source = "the DEM (" + spec.dem + ")";
   const double cell = std::max(site.dem.grid.cell_x, site.dem.grid.cell_y);
   GdalSession gdal;
   const Geometry data = data_outline(site.dem, spec.dem);
@@ -128,7 +129,7 @@ Site read_site(const SiteSpec& spec) {
   Geometry domain;
   if (!spec.domain.empty()) {
     const ShapeFile file = read_shapes(spec.domain, ShapeKind::polygon, "the domain polygon");
-    require_same_crs(site, spec.dem, file);
+    require_same_crs(site, crs_source, file);
     if (file.shapes.size() != 1) throw InputError(spec.domain, "", "holds " + std::to_string(file.shapes.size()) + " polygons, expected one domain");
     const OGRPolygon given = polygon_of(file.shapes[0], true);
     if (!given.Within(data.get())) {
@@ -140,7 +141,7 @@ Site read_site(const SiteSpec& spec) {
   } else if (!spec.corridor.empty()) {
     if (!(spec.corridor_width > 0.0)) throw InputError(spec.corridor, spec.key_prefix + "corridor-width", "expected a width > 0 m");
     const ShapeFile file = read_shapes(spec.corridor, ShapeKind::line, "the corridor's path line");
-    require_same_crs(site, spec.dem, file);
+    require_same_crs(site, crs_source, file);
     OGRLineString line;
     for (const auto& p : file.shapes[0].parts[0]) line.addPoint(p.x, p.y);
     const Geometry band(line.Buffer(0.5 * spec.corridor_width));
@@ -159,7 +160,7 @@ Site read_site(const SiteSpec& spec) {
 
   if (!spec.release.empty()) {
     const ShapeFile file = read_shapes(spec.release, ShapeKind::polygon, "the release areas");
-    require_same_crs(site, spec.dem, file);
+    require_same_crs(site, crs_source, file);
     for (std::size_t i = 0; i < file.shapes.size(); ++i) {
       const auto where = "feature " + std::to_string(file.shapes[i].feature);
       const OGRPolygon release = polygon_of(file.shapes[i], false);

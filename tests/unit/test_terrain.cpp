@@ -310,7 +310,7 @@ TEST(Site, BadTerrainInputIsRefusedWithTheFileAndTheFault) {
   s.domain = polygon("domain.geojson", 168800, 362500, 400,
                      R"("crs":{"type":"name","properties":{"name":"urn:ogc:def:crs:EPSG::31287"}},)");
   s.release = polygon("release.geojson", 168900, 362600, 100, R"("crs":{"type":"name","properties":{"name":"urn:ogc:def:crs:OGC:1.3:CRS84"}},)");
-  expect_input_error([&] { read_site(s); }, "its CRS is not the DEM's");
+  expect_input_error([&] { read_site(s); }, "its CRS is not that of " + s.domain);
   // a release without a thickness attribute, and none given
   s = wog;
   s.release = polygon("plain.geojson", 168900, 362600, 100);
