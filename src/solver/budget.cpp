@@ -37,9 +37,8 @@ void Solver<Model>::budget_explicit(int stage, double dt, const SspTableau& rk) 
       continue;
     }
     const CellFaces& faces = faces_[c];
-    double Ue[NC], S[NC], divergence[NC] = {};
-    load<NC>(U_.data(), c, n, Ue);
-    model_.explicit_source(Ue, slope_[c], S);
+    double U[NC], Ue[NC], S[NC], divergence[NC] = {};
+    load<NC>(U_.data(), c, n, U);
     for (int i = 0; i < 3; ++i) {  // the update's applied flux (explicit_stage)
       const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
       const double f = applied_length(c, faces, i, H[0]);
@@ -48,17 +47,11 @@ void Solver<Model>::budget_explicit(int stage, double dt, const SspTableau& rk) 
         b.edge_in[i][v] -= w * f * H[v];
       }
     }
-    const double bed[2] = {bed_source_[2 * c], bed_source_[2 * c + 1]};
-    for (int v = 0; v < NC; ++v) {
-      b.source[v] += w * S[v] * faces.area;
-      Ue[v] += dt * (S[v] - divergence[v] * faces.inv_area);
-    }
-    Ue[Model::momentum_x] += dt * bed[0];
-    Ue[Model::momentum_y] += dt * bed[1];
-    b.bed[0] += w * bed[0] * faces.area;
-    b.bed[1] += w * bed[1] * faces.area;
-    for (int v = 0; v < NC; ++v)
-      expected[v] = a0 == 0.0 ? Ue[v] : a0 * U0_[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+    euler_increment(c, U, U, divergence, dt, Ue, S);
+    for (int v = 0; v < NC; ++v) b.source[v] += w * S[v] * faces.area;
+    b.bed[0] += w * bed_source_[2 * c] * faces.area;
+    b.bed[1] += w * bed_source_[2 * c + 1] * faces.area;
+    for (int v = 0; v < NC; ++v) expected[v] = ssp_combination(a0, U0_[static_cast<std::size_t>(v) * n + c], Ue[v]);
   }
 }
 

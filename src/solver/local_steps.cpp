@@ -261,8 +261,8 @@ void Solver<Model>::budget_local(int stage, int due_level) {
     }
     const CellFaces& faces = faces_[c];
     const double dt = level_step_[cell_level_[c]];
-    double Ue[NC], S[NC], acc[NC] = {};
-    load<NC>(U_.data(), c, n, Ue);
+    double U[NC], Ue[NC], S[NC], acc[NC] = {};
+    load<NC>(U_.data(), c, n, U);
     for (int i = 0; i < 3; ++i) {
       const int e = faces.edge[i];
       if (!active_.edge_in(e)) continue;
@@ -273,17 +273,11 @@ void Solver<Model>::budget_local(int stage, int due_level) {
         b.edge_in[i][v] -= w * dt * length * F[v];
       }
     }
-    model_.explicit_source(Ue, slope_[c], S);
-    for (int v = 0; v < NC; ++v) {
-      Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
-      b.source[v] += w * dt * S[v] * faces.area;
-    }
-    Ue[Model::momentum_x] += dt * bed_source_[2 * c];
-    Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
+    euler_increment(c, U, U, acc, dt, Ue, S);
+    for (int v = 0; v < NC; ++v) b.source[v] += w * dt * S[v] * faces.area;
     b.bed[0] += w * dt * bed_source_[2 * c] * faces.area;
     b.bed[1] += w * dt * bed_source_[2 * c + 1] * faces.area;
-    for (int v = 0; v < NC; ++v)
-      expected[v] = stage == 0 ? Ue[v] : a0 * Usub_[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
+    for (int v = 0; v < NC; ++v) expected[v] = ssp_combination(a0, Usub_[static_cast<std::size_t>(v) * n + c], Ue[v]);
   }
 }
 

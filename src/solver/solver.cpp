@@ -567,18 +567,17 @@ void Solver<Model>::semi_discrete_rhs(std::vector<double>& R) {
   stage_fluxes();
   const int n = mesh_.n_cells;
   R.assign(static_cast<std::size_t>(NC) * n, 0.0);
+  const double zero[NC] = {};
   for (const int c : active_.cells()) {
     const CellFaces& faces = faces_[c];
-    double Uc[NC], S[NC];
+    double Uc[NC], S[NC], acc[NC] = {}, rate[NC];
     load<NC>(U_.data(), c, n, Uc);
-    model_.explicit_source(Uc, slope_[c], S);
     for (int i = 0; i < 3; ++i) {
       const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
-      for (int v = 0; v < NC; ++v) S[v] -= faces.signed_len[i] * H[v] * faces.inv_area;
+      for (int v = 0; v < NC; ++v) acc[v] += faces.signed_len[i] * H[v];
     }
-    S[Model::momentum_x] += bed_source_[2 * c];
-    S[Model::momentum_y] += bed_source_[2 * c + 1];
-    for (int v = 0; v < NC; ++v) R[static_cast<std::size_t>(v) * n + c] = S[v];
+    euler_increment(c, Uc, zero, acc, 1.0, rate, S);  // the stage formula's rate: base 0, dt 1
+    for (int v = 0; v < NC; ++v) R[static_cast<std::size_t>(v) * n + c] = rate[v];
   }
 }
 

@@ -188,6 +188,10 @@ class Solver {
   // outgoing edges' fraction fluxes toward its cell fraction (in flux_): for every active cell
   // without draining (with it, compute_drain_factors does it; limit_fraction, below)
   void compute_fraction_limits(const double* U, double dt);
+  // The stage formula (solver_inline.hpp): Ue = base + dt (S(U) - acc / |T|) + dt (bed source),
+  // S the model's explicit source at U, returned too.
+  void euler_increment(int c, const double* U, const double* base, const double* acc, double dt, double* Ue,
+                       double* S) const;
   // A stage's update of cell c before its implicit part, from the applied fluxes' sum acc:
   // Uc, and its input state Us (from Ustage); returns Uc's depth. The global and the local steps'.
   double stage_output(int c, const double* acc, const double* Ustage, const double* U0, double a0, double dt, double* Uc,

@@ -89,25 +89,35 @@ inline double Solver<Model>::settle_thin(double* Uc) const {
 }
 
 template <FlowModel Model>
+inline void Solver<Model>::euler_increment(int c, const double* U, const double* base, const double* acc, double dt,
+                                           double* Ue, double* S) const {
+  // The stage formula, written once (docs/scheme.md, "Time"): with S the model's explicit source
+  // at the stage's state U and acc the sum over the cell's edges of the applied flux times the
+  // signed length,  Ue = base + dt (S - acc / |T|),  then the momenta + dt (the bed source).
+  // base is U for a stage's Euler step, zero for the semi-discrete operator itself (dt = 1).
+  model_.explicit_source(U, slope_[c], S);
+  const double inv_area = faces_[c].inv_area;
+  for (int v = 0; v < NC; ++v) Ue[v] = base[v] + dt * (S[v] - acc[v] * inv_area);
+  Ue[Model::momentum_x] += dt * bed_source_[2 * c];
+  Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
+}
+
+// The stage's output, a convex combination with the step's start (SSP): a0 U0 + (1 - a0) Ue;
+// the first stage's (a0 = 0) is Ue itself (not 0 U0 + Ue, which differs in the sign of a zero).
+inline double ssp_combination(double a0, double start, double euler) {
+  return a0 == 0.0 ? euler : a0 * start + (1.0 - a0) * euler;
+}
+
+template <FlowModel Model>
 inline double Solver<Model>::stage_output(int c, const double* acc, const double* Ustage, const double* U0, double a0,
                                           double dt, double* Uc, double* Us) const {
   const int n = mesh_.n_cells;
-  const CellFaces& faces = faces_[c];
   double Ue[NC], S[NC];
   solver_detail::load<NC>(Ustage, c, n, Us);
-  for (int v = 0; v < NC; ++v) Ue[v] = Us[v];
-  model_.explicit_source(Ue, slope_[c], S);
-  for (int v = 0; v < NC; ++v) Ue[v] += dt * (S[v] - acc[v] * faces.inv_area);
-  Ue[Model::momentum_x] += dt * bed_source_[2 * c];
-  Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
+  euler_increment(c, Us, Us, acc, dt, Ue, S);
   // round-off below zero (the draining factor bounds outflow by the content exactly up to it)
   if (Ue[0] < 0.0 && Ue[0] > -1e-13) Ue[0] = 0.0;
-  // the stage's output, a convex combination with the step's start (SSP)
-  if (a0 == 0.0) {  // the first stage: the state is the Euler step's (= 0 U0 + 1 Ue, but for the sign of a zero)
-    for (int v = 0; v < NC; ++v) Uc[v] = Ue[v];
-  } else {
-    for (int v = 0; v < NC; ++v) Uc[v] = a0 * U0[static_cast<std::size_t>(v) * n + c] + (1.0 - a0) * Ue[v];
-  }
+  for (int v = 0; v < NC; ++v) Uc[v] = ssp_combination(a0, U0[static_cast<std::size_t>(v) * n + c], Ue[v]);
   return settle_thin(Uc);
 }
 
