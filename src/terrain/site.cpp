@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "mesh/mesh_process.hpp"
 #include "terrain/gdal_session.hpp"
@@ -110,7 +112,90 @@ double distance_to_segment(MapPoint p, MapPoint a, MapPoint b) {
   return std::hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
 }
 
+// Distance from p to a polyline.
+double distance_to_line(MapPoint p, const std::vector<MapPoint>& line) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) d = std::min(d, distance_to_segment(p, line[i], line[i + 1]));
+  return d;
+}
+
+// The structures of a line file: each line's crest and flanks from its z or attributes.
+std::vector<Structure> read_structures(const std::string& path, Site& site, std::string& crs_source) {
+  const ShapeFile file = read_shapes(path, ShapeKind::line, "the structures (dam, wall, deflector lines)");
+  require_same_crs(site, crs_source, file);
+  std::vector<Structure> out;
+  for (std::size_t i = 0; i < file.shapes.size(); ++i) {
+    const Shape& shape = file.shapes[i];
+    const auto where = "feature " + std::to_string(shape.feature);
+    Structure st;
+    const auto name = shape.attributes.find("Name");
+    st.name = "obstacle_" + (name != shape.attributes.end() && invalid_name_reason(name->second).empty()
+                                 ? name->second
+                                 : "structure" + std::to_string(shape.feature));
+    st.line = shape.parts[0];
+    const auto height = file.number(i, "crest_height");
+    for (const auto& p : st.line) {
+      const double ground = site.dem.bilinear(p.x, p.y);
+      if (std::isnan(ground)) throw InputError(path, where, "a vertex lies where the DEM has no data, at " + at_point(p.x, p.y));
+      if (height) st.crest.push_back(ground + *height);
+      else if (std::isfinite(p.z)) st.crest.push_back(p.z);
+      else throw InputError(path, where, "has no crest: expected a 3-D line (the crest's elevation as z) or a 'crest_height' attribute [m]");
+    }
+    const auto slope = file.number(i, "slope");
+    if (!slope) throw InputError(path, where, "has no 'slope' attribute: the flanks' angle in degrees");
+    if (!(*slope > 0.0 && *slope < 90.0)) throw InputError(path, where, "a slope of " + std::to_string(*slope) + " degrees: expected 0 < slope < 90");
+    st.tan_slope = std::tan(*slope * M_PI / 180.0);
+    st.crest_width = file.number(i, "crest_width").value_or(0.0);
+    if (!(st.crest_width >= 0.0 && st.crest_width < 1e4)) throw InputError(path, where, "a crest width below 0 m or absurdly wide");
+    // the footprint: how far the flanks reach before they meet the ground, walked out along
+    // each segment's normals from its ends and middle (a falling ground takes them farther)
+    double tallest = 0.0;
+    for (std::size_t k = 0; k < st.line.size(); ++k)
+      tallest = std::max(tallest, st.crest[k] - site.dem.bilinear(st.line[k].x, st.line[k].y));
+    const double step = std::max(0.05, 0.1 * std::min(site.dem.grid.cell_x, tallest / st.tan_slope + 0.5 * st.crest_width));
+    st.footprint = 0.5 * st.crest_width;
+    for (std::size_t k = 0; k + 1 < st.line.size(); ++k) {
+      const MapPoint a = st.line[k], b = st.line[k + 1];
+      const double len = std::hypot(b.x - a.x, b.y - a.y);
+      if (len == 0.0) continue;
+      const double nx = -(b.y - a.y) / len, ny = (b.x - a.x) / len;
+      for (double t : {0.0, 0.5, 1.0})
+        for (double side : {-1.0, 1.0}) {
+          const double x0 = a.x + t * (b.x - a.x), y0 = a.y + t * (b.y - a.y);
+          double d = st.footprint;
+          while (d < 1e4) {
+            const double x = x0 + side * d * nx, y = y0 + side * d * ny, ground = site.dem.bilinear(x, y);
+            if (!(st.elevation(x, y) > ground)) break;  // met the ground (or left the DEM's data)
+            d += step;
+          }
+          st.footprint = std::max(st.footprint, d);
+        }
+    }
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
 }  // namespace
+
+double Structure::elevation(double x, double y) const {
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const MapPoint a = line[i], b = line[i + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+    const double t = len2 > 0 ? std::clamp(((x - a.x) * dx + (y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+    const double d = std::hypot(x - a.x - t * dx, y - a.y - t * dy);
+    const double crest_here = crest[i] + t * (crest[i + 1] - crest[i]);
+    top = std::max(top, crest_here - tan_slope * std::max(0.0, d - 0.5 * crest_width));
+  }
+  return top;
+}
+
+double Site::bed(double x, double y) const {
+  double z = dem.bilinear(x, y);
+  for (const auto& st : structures) z = std::max(z, st.elevation(x, y));
+  return z;
+}
 
 Site read_site(const SiteSpec& spec) {
   if (!(spec.size > 0.0)) throw InputError(spec.dem, spec.key_prefix + "size", "expected a triangle size > 0 m");
@@ -185,6 +270,16 @@ Site read_site(const SiteSpec& spec) {
       site.release_thickness.push_back(thickness);
     }
   }
+  if (!spec.structures.empty()) {
+    site.structures = read_structures(spec.structures, site, crs_source);
+    for (std::size_t i = 0; i < site.structures.size(); ++i) {
+      OGRLineString line;
+      for (const auto& p : site.structures[i].line) line.addPoint(p.x, p.y);
+      const Geometry ridge(line.Buffer(site.structures[i].footprint));
+      if (!ridge->Within(domain.get()))
+        throw InputError(spec.structures, "feature " + std::to_string(i), "the structure reaches outside the domain");
+    }
+  }
   return site;
 }
 
@@ -209,19 +304,36 @@ RawMesh mesh_site(const Site& site, const SiteSpec& spec, const std::string& msh
   const double transition = 3.0 * spec.size;
   // the size grows linearly from `fine` on the releases to `size` at `transition` from them
   const auto size = [&](double x, double y) {
-    if (fine >= spec.size || site.releases.empty()) return spec.size;
+    if (fine >= spec.size || (site.releases.empty() && site.structures.empty())) return spec.size;
     double d = transition;
     for (const auto& r : site.releases) {
       if (inside_polygon(r, x, y)) return fine;
-      for (const auto& ring : r.parts)
-        for (std::size_t i = 0; i + 1 < ring.size(); ++i) d = std::min(d, distance_to_segment({x, y}, ring[i], ring[i + 1]));
+      for (const auto& ring : r.parts) d = std::min(d, distance_to_line({x, y}, ring));
     }
+    for (const auto& st : site.structures) d = std::min(d, std::max(0.0, distance_to_line({x, y}, st.line) - st.footprint));
     return fine + (spec.size - fine) * d / transition;
   };
   std::vector<std::array<double, 2>> outline;
   for (const auto& p : site.outline) outline.push_back({p.x, p.y});
-  const auto bed = [&](double x, double y) { return site.dem.bilinear(x, y); };
-  return mesh_outline(outline, size, bed, "outflow", spec.dem, msh_out);
+  const auto bed = [&](double x, double y) { return site.bed(x, y); };
+  RawMesh raw = mesh_outline(outline, size, bed, "outflow", spec.dem, msh_out);
+  if (!site.structures.empty()) {  // each structure's triangles: its obstacle region
+    raw.region_names = {"domain"};
+    raw.triangle_region.assign(raw.triangles.size(), 0);
+    for (std::size_t t = 0; t < raw.triangles.size(); ++t) {
+      double x = 0.0, y = 0.0;
+      for (int k = 0; k < 3; ++k) x += raw.nodes[raw.triangles[t][k]][0] / 3, y += raw.nodes[raw.triangles[t][k]][1] / 3;
+      const double ground = site.dem.bilinear(x, y);
+      for (const auto& st : site.structures)
+        if (st.elevation(x, y) > ground + 1e-3) {
+          const auto known = std::find(raw.region_names.begin(), raw.region_names.end(), st.name);
+          raw.triangle_region[t] = static_cast<int>(known - raw.region_names.begin());
+          if (known == raw.region_names.end()) raw.region_names.push_back(st.name);
+          break;
+        }
+    }
+  }
+  return raw;
 }
 
 std::vector<double> release_depths(const Site& site, const Mesh& mesh) {

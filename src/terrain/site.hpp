@@ -19,9 +19,23 @@ struct SiteSpec {
   double corridor_width = 0.0;   // [m]
   std::string release;           // release polygons ("" for none)
   std::optional<double> release_thickness;  // [m] normal to the slope; else each feature's `thickness`
-  double size = 0.0;             // triangle size away from the releases [m]
-  double release_size = 0.0;     // on the releases, growing to `size` over 3 * size around them (0: size)
+  std::string structures;        // dams, walls, deflectors as lines ("" for none)
+  double size = 0.0;             // triangle size away from the releases and structures [m]
+  double release_size = 0.0;     // on the releases and structures, growing to `size` over 3 * size around them (0: size)
   std::string key_prefix = "--";  // how messages name the settings: "--" for options, "[terrain] " in a scene
+};
+
+// A dam, wall or deflector raised into the bed: a ridge along a line, its crest at crest[i] above
+// sea level at vertex i (linear between), its flanks falling at the side slope, `crest_width` flat
+// on top; where it is below the DEM the DEM stands.
+struct Structure {
+  std::string name;                // "obstacle_<name>" is its cells' region (docs/engineering.md)
+  std::vector<MapPoint> line;
+  std::vector<double> crest;       // [m] elevation of the crest at each vertex
+  double tan_slope = 0.0;          // tangent of the flanks' angle
+  double crest_width = 0.0;        // [m]
+  double footprint = 0.0;          // [m] the farthest the ridge reaches from its line
+  double elevation(double x, double y) const;  // the ridge's surface at (x, y), -inf beyond its flanks
 };
 
 struct Site {
@@ -30,21 +44,26 @@ struct Site {
   std::vector<MapPoint> outline;      // the domain, closed, counter-clockwise
   std::vector<Shape> releases;        // inside the domain
   std::vector<double> release_thickness;  // per release [m], normal to the slope
+  std::vector<Structure> structures;  // inside the domain
   double domain_area = 0.0;           // in plan [m²]
+
+  double bed(double x, double y) const;  // the DEM with the structures raised into it
 };
 
 // Reads and checks the site. Throws InputError naming the file and the fault: a file GDAL cannot
 // read, CRSs that disagree, a domain that reaches the DEM's nodata cells or past its edge, a
-// release outside the domain, a release without a thickness (no `thickness` attribute and none
-// given), a domain or release of no area.
+// release or structure outside the domain, a release without a thickness (no `thickness`
+// attribute and none given), a structure without a crest (a 3-D line's z, or a `crest_height`
+// attribute above the DEM) or a side slope (`slope`, degrees), a domain or release of no area.
 Site read_site(const SiteSpec& spec);
 
 // The triangles a mesh of the site would have (from the areas and sizes: the estimate that lets
 // a request for 10^8 triangles be refused before meshing).
 double estimated_triangles(const Site& site, const SiteSpec& spec);
 
-// Meshes the site's domain (boundary "outflow", region "domain"), nodes at the DEM's elevation;
-// writes msh_out when not empty. InputError when the estimate or the mesh exceeds the
+// Meshes the site's domain (boundary "outflow", region "domain"; a triangle whose centroid a
+// structure raises by more than 1 mm: region "obstacle_<name>", in the returned mesh only), nodes
+// at the site's bed; writes msh_out when not empty. InputError when the estimate or the mesh exceeds the
 // --max-triangles limit, or a node falls where the DEM has no data.
 RawMesh mesh_site(const Site& site, const SiteSpec& spec, const std::string& msh_out = "");
 

@@ -5,6 +5,7 @@
 #include <ogrsf_frmts.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <memory>
 
@@ -27,7 +28,10 @@ const char* kind_name(ShapeKind k) {
 
 std::vector<MapPoint> points_of(const OGRSimpleCurve& curve) {
   std::vector<MapPoint> out(static_cast<std::size_t>(curve.getNumPoints()));
-  for (int i = 0; i < curve.getNumPoints(); ++i) out[static_cast<std::size_t>(i)] = {curve.getX(i), curve.getY(i)};
+  const bool three_d = curve.Is3D();
+  for (int i = 0; i < curve.getNumPoints(); ++i)
+    out[static_cast<std::size_t>(i)] = {curve.getX(i), curve.getY(i),
+                                        three_d ? curve.getZ(i) : std::numeric_limits<double>::quiet_NaN()};
   return out;
 }
 

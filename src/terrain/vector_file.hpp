@@ -2,6 +2,7 @@
 // release areas and structures as polygons, paths as lines, split points as points, each with
 // its attributes and the file's CRS (docs/terrain.md).
 #pragma once
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@ namespace granfv {
 
 struct MapPoint {
   double x = 0.0, y = 0.0;
+  double z = std::numeric_limits<double>::quiet_NaN();  // a 3-D file's elevation, NaN in 2-D
 };
 
 enum class ShapeKind { point, line, polygon };

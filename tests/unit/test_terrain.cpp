@@ -343,3 +343,68 @@ TEST(Rasterize, EachRasterCellTakesItsTrianglesValueAndNodataOutside) {
     }
   EXPECT_EQ(inside, 20 * 12);
 }
+
+TEST(Site, AStructureIsARidgeRaisedIntoTheBedWithItsOwnRegion) {
+  ScratchDir tmp;
+  // a plane at 30 degrees falling in +x, and a wall across it at x = 600: 5 m high, 45 degree flanks
+  const Raster plane = raster_of(200, 100, 0.0, 500.0, 5.0, [](double x, double) { return (1000 - x) * tan30; });
+  const auto dem = tmp.file("plane.tif");
+  write_geotiff(dem, plane);
+  const auto wall = tmp.file("wall.geojson", R"({"type":"FeatureCollection","features":[{"type":"Feature",
+    "properties":{"Name":"wall","crest_height":5.0,"slope":45.0},
+    "geometry":{"type":"LineString","coordinates":[[600,100],[600,400]]}}]})");
+  SiteSpec spec;
+  spec.dem = dem;
+  spec.structures = wall;
+  spec.size = 20.0;
+  spec.release_size = 2.0;
+  const Site site = read_site(spec);
+  ASSERT_EQ(site.structures.size(), 1u);
+  const double ground = (1000 - 600) * tan30;
+  EXPECT_NEAR(site.bed(600, 250), ground + 5.0, 1e-9);                  // the crest
+  EXPECT_NEAR(site.bed(603, 250), ground + 5.0 - 3.0, 1e-9);            // the downhill flank, 45 degrees
+  EXPECT_NEAR(site.bed(595, 250), (1000 - 595) * tan30, 1e-9);          // uphill the slope stands above the flank
+  EXPECT_NEAR(site.bed(650, 250), (1000 - 650) * tan30, 1e-9);          // beyond the footprint: the DEM
+  // the downhill flank meets the ground at d (1 - tan 30) = 5 m: 11.8 m out (walked in 0.5 m steps)
+  EXPECT_NEAR(site.structures[0].footprint, 5.0 / (1 - tan30), 0.5);
+  const Mesh mesh = build_mesh(mesh_site(site, spec));
+  double highest = 0.0;
+  int in_wall = 0;
+  for (std::size_t n = 0; n < mesh.node_b.size(); ++n)
+    highest = std::max(highest, mesh.node_b[n] - plane.bilinear(mesh.node_x[n], mesh.node_y[n]));
+  for (int c = 0; c < mesh.n_cells; ++c) in_wall += mesh.region_names[mesh.cell_region[c]] == "obstacle_wall";
+  EXPECT_GT(highest, 4.0);  // nodes within about a triangle (2 m) of the crest line
+  EXPECT_LE(highest, 5.0 + 1e-9);
+  // the footprint, 3.2 m uphill and 11.8 m downhill of the 300 m line (about 4,500 m²), in
+  // triangles of about 2 m (1.7 m²): about 2,600
+  EXPECT_NEAR(in_wall, 2600, 500);
+}
+
+TEST(Site, AvaKotsDamIsA3DLineWithItsCrestAboveTheGround) {
+  SiteSpec spec;
+  spec.dem = data + "avaKot/Inputs/avaKot.asc";
+  spec.release = data + "avaKot/Inputs/REL/relKot.shp";
+  spec.structures = data + "avaKot/Inputs/DAM/dam.shp";
+  spec.size = 30.0;
+  spec.release_size = 5.0;
+  const Site site = read_site(spec);
+  ASSERT_EQ(site.structures.size(), 1u);
+  const Structure& dam = site.structures[0];
+  EXPECT_EQ(dam.name, "obstacle_Dam");
+  EXPECT_NEAR(dam.tan_slope, std::tan(60 * M_PI / 180), 1e-12);  // its 'slope' attribute
+  EXPECT_EQ(dam.crest.front(), 1184.0);                           // the line's z
+  for (std::size_t k = 0; k < dam.line.size(); ++k) {
+    const double above = dam.crest[k] - site.dem.bilinear(dam.line[k].x, dam.line[k].y);
+    EXPECT_GT(above, 0.0) << "vertex " << k;
+    EXPECT_LT(above, 15.0) << "vertex " << k;
+  }
+  // com1DFA's initial mass / density: 4328073.73 kg / 200 = 21640 m³
+  const Mesh mesh = build_mesh(mesh_site(site, spec));
+  const auto depth = release_depths(site, mesh);
+  double volume = 0.0;
+  for (int c = 0; c < mesh.n_cells; ++c) {
+    const auto& g = mesh.cell_bed_gradient[c];
+    volume += depth[c] * mesh.area[c] * std::sqrt(1 + g[0] * g[0] + g[1] * g[1]);
+  }
+  EXPECT_NEAR(volume / 21640.4, 1.0, 0.01);
+}
