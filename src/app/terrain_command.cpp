@@ -18,13 +18,9 @@ int command_mesh_terrain(const TerrainMeshCommand& c) {
   const RawMesh raw = mesh_site(site, c.site, c.msh_out);
   const Mesh mesh = build_mesh(raw);
   const std::vector<double> depth = release_depths(site, mesh);
-  // the released volume: the slope-normal thickness times each cell's true (inclined) area
-  double volume = 0.0, release_plan = 0.0;
-  for (int k = 0; k < mesh.n_cells; ++k) {
-    const auto& g = mesh.cell_bed_gradient[k];
-    volume += depth[k] * mesh.area[k] * std::sqrt(1.0 + g[0] * g[0] + g[1] * g[1]);
-    if (depth[k] > 0) release_plan += mesh.area[k];
-  }
+  const double volume = slope_normal_volume(mesh, depth);
+  double release_plan = 0.0;
+  for (int k = 0; k < mesh.n_cells; ++k) release_plan += depth[k] > 0 ? mesh.area[k] : 0.0;
   const auto& grid = site.dem.grid;
   std::printf("DEM %s: %d x %d cells of %.3f m%s\n", c.site.dem.c_str(), grid.columns, grid.rows, grid.cell_x,
               site.crs_wkt.empty() ? ", no CRS named" : "");

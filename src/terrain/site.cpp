@@ -347,4 +347,13 @@ std::vector<double> release_depths(const Site& site, const Mesh& mesh) {
   return h;
 }
 
+double slope_normal_volume(const Mesh& mesh, const std::vector<double>& depth) {
+  double volume = 0.0;
+  for (int c = 0; c < mesh.n_cells; ++c) {
+    const auto& g = mesh.cell_bed_gradient[c];
+    volume += depth[c] * mesh.area[c] * std::sqrt(1.0 + g[0] * g[0] + g[1] * g[1]);
+  }
+  return volume;
+}
+
 }  // namespace granfv

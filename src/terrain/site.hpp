@@ -70,5 +70,8 @@ RawMesh mesh_site(const Site& site, const SiteSpec& spec, const std::string& msh
 // The slope-normal release thickness of each cell of a mesh of the site: the thickness of the
 // release that holds its centroid, 0 outside the releases.
 std::vector<double> release_depths(const Site& site, const Mesh& mesh);
+// The volume of slope-normal depths on a mesh: each cell's depth times its true (inclined) area,
+// its plan area times sqrt(1 + |grad b|²).
+double slope_normal_volume(const Mesh& mesh, const std::vector<double>& depth);
 
 }  // namespace granfv

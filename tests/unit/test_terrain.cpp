@@ -263,12 +263,7 @@ TEST(Site, WogMeshedOnItsDataHoldsTheReleasedVolumeOfTheReference) {
     ASSERT_NEAR(mesh.node_b[n], site.dem.bilinear(mesh.node_x[n], mesh.node_y[n]), 1e-9);
   }
   // com1DFA's initial mass / density: 33020609.5 kg / 200 = 165103 m³, thickness times true area
-  const auto depth = release_depths(site, mesh);
-  double volume = 0.0;
-  for (int c = 0; c < mesh.n_cells; ++c) {
-    const auto& g = mesh.cell_bed_gradient[c];
-    volume += depth[c] * mesh.area[c] * std::sqrt(1 + g[0] * g[0] + g[1] * g[1]);
-  }
+  const double volume = slope_normal_volume(mesh, release_depths(site, mesh));
   EXPECT_NEAR(volume / 165103.0, 1.0, 0.01);
 }
 
@@ -400,11 +395,6 @@ TEST(Site, AvaKotsDamIsA3DLineWithItsCrestAboveTheGround) {
   }
   // com1DFA's initial mass / density: 4328073.73 kg / 200 = 21640 m³
   const Mesh mesh = build_mesh(mesh_site(site, spec));
-  const auto depth = release_depths(site, mesh);
-  double volume = 0.0;
-  for (int c = 0; c < mesh.n_cells; ++c) {
-    const auto& g = mesh.cell_bed_gradient[c];
-    volume += depth[c] * mesh.area[c] * std::sqrt(1 + g[0] * g[0] + g[1] * g[1]);
-  }
+  const double volume = slope_normal_volume(mesh, release_depths(site, mesh));
   EXPECT_NEAR(volume / 21640.4, 1.0, 0.01);
 }
