@@ -51,7 +51,7 @@ add_library(granfv_core
   src/mesh/partition.cpp
   src/scheme/options.cpp
   src/solver/active_set.cpp
-  src/solver/boundaries.cpp
+  src/scheme/boundaries.cpp
   src/solver/solver.cpp
   src/solver/reconstruct.cpp
   src/solver/fluxes.cpp

@@ -47,7 +47,7 @@ if(GRANFV_FUZZ)
     ${CMAKE_SOURCE_DIR}/src/scheme/options.cpp ${CMAKE_SOURCE_DIR}/src/common/files.cpp
     ${CMAKE_SOURCE_DIR}/src/common/interrupt.cpp ${CMAKE_SOURCE_DIR}/src/mesh/mesh.cpp
     ${CMAKE_SOURCE_DIR}/src/mesh/mesh_process.cpp ${CMAKE_SOURCE_DIR}/src/mesh/geo_guard.cpp
-    ${CMAKE_SOURCE_DIR}/src/solver/boundaries.cpp)
+    ${CMAKE_SOURCE_DIR}/src/scheme/boundaries.cpp)
   target_include_directories(granfv_readers PUBLIC ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(granfv_readers PUBLIC tomlplusplus::tomlplusplus)
   foreach(target fuzz_scene fuzz_mesh fuzz_checkpoint)

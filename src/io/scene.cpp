@@ -156,7 +156,7 @@ const toml::table* sub(const std::string& file, const toml::table& root, const s
   return n->as_table();
 }
 
-// a boundary kind by its scene name (solver/boundaries.hpp); unknown names are input errors
+// a boundary kind by its scene name (scheme/boundaries.hpp); unknown names are input errors
 BoundaryKind kind_of(const std::string& s, const std::string& file, const std::string& where) {
   if (const BoundaryKindInfo* k = find_boundary_kind(s)) return k->kind;
   throw InputError(file, where, "expected a boundary kind, one of: " + boundary_kind_names() + "; found \"" + s + "\"");

@@ -13,7 +13,7 @@
 #include "models/dry.hpp"
 #include "models/mixture.hpp"
 #include "scheme/options.hpp"
-#include "solver/boundaries.hpp"
+#include "scheme/boundaries.hpp"
 
 namespace granfv {
 

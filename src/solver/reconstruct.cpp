@@ -2,7 +2,7 @@
 // gradients, the edge-point states with positivity and partially flooded cells, the bed source.
 #include "solver/solver.hpp"
 
-// ghost() writes G for every boundary kind (solver/boundaries.hpp); GCC cannot see that a kind
+// ghost() writes G for every boundary kind (scheme/boundaries.hpp); GCC cannot see that a kind
 // is always one of the list
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 

@@ -14,7 +14,7 @@
 #include "scheme/limiter.hpp"
 #include "scheme/options.hpp"
 #include "solver/active_set.hpp"
-#include "solver/boundaries.hpp"
+#include "scheme/boundaries.hpp"
 #include "solver/decomposition.hpp"
 #include "solver/rank_exchange.hpp"
 #include "solver/ssp.hpp"

@@ -146,7 +146,7 @@ inline double Solver<Model>::applied_length(int c, const CellFaces& faces, int i
 
 template <FlowModel Model>
 inline void Solver<Model>::ghost(const double* P, int e, double* G) const {
-  // the ghost state at a boundary edge point, by the boundary's kind (solver/boundaries.hpp)
+  // the ghost state at a boundary edge point, by the boundary's kind (scheme/boundaries.hpp)
   const auto& bc = conditions_[mesh_.edge_boundary[e]];
   const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
   const GhostContext at{stage_time_, options_.dry_depth};

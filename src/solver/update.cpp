@@ -2,7 +2,7 @@
 // closure step, the SSP combination, the thin-layer speed limit, and the next stage's primitives.
 #include "solver/solver.hpp"
 
-// ghost() writes G for every boundary kind (solver/boundaries.hpp); GCC cannot see that a kind
+// ghost() writes G for every boundary kind (scheme/boundaries.hpp); GCC cannot see that a kind
 // is always one of the list
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 

@@ -1,4 +1,4 @@
-#include "solver/boundaries.hpp"
+#include "scheme/boundaries.hpp"
 
 #include <stdexcept>
 
