@@ -1,6 +1,6 @@
 // What the solver asks of a model (docs/extending.md), as a C++20 concept: the counts and
 // layout, the conversions, the flux, pressure, wave speed and bed-source weight, the sources and
-// the outputs. DryModel and MixtureModel satisfy it; Solver<Model> requires it, so a model that
+// the outputs, and the optional hooks (a viscous stress, a transported fraction). DryModel and MixtureModel satisfy it; Solver<Model> requires it, so a model that
 // lacks a piece fails to compile with the piece named. The property tests over every model are
 // tests/unit/test_model_properties.cpp.
 #pragma once
@@ -9,6 +9,24 @@
 #include "chute/profile.hpp"
 
 namespace granfv {
+
+// The optional hooks, each with its default: without them a model has no viscous stress and no
+// transported fraction.
+// A viscous stress div(mu h grad u) (the solver's viscous fluxes, solver/fluxes.cpp): the
+// viscosity mu [Pa s] and the least density of the flow [kg/m³], which bounds its time step.
+template <class M>
+concept ViscousModel = requires(const M model) {
+  { model.viscosity() } -> std::convertible_to<double>;
+  { model.least_density() } -> std::convertible_to<double>;
+};
+// A transported fraction (fraction_component >= 0; the mixture's m_s / m): the fraction of a
+// primitive state, and its value at a reconstructed point of a cell whose own is Y
+// (solver/reconstruct.cpp).
+template <class M>
+concept FractionModel = M::fraction_component >= 0 && requires(const M model, const double* P, double Y) {
+  { model.fraction(P) } -> std::convertible_to<double>;
+  { model.fraction_at(Y, Y, P, P) } -> std::convertible_to<double>;
+};
 
 template <class M>
 concept FlowModel = requires(const M model, const double* P, const double* Uc, double* U, double* F, double x,
@@ -33,6 +51,9 @@ concept FlowModel = requires(const M model, const double* P, const double* Uc, d
   model.explicit_source(Uc, slope, F);                  // momentum sources but the bed's
   model.implicit_step(U, Uc, slope, x);                 // friction, closures over a step (Uc: the stage's input)
   model.outputs(P, slope, F);
+  // an optional hook, when declared, is whole
+  requires M::fraction_component < 0 || FractionModel<M>;
+  requires !requires { model.viscosity(); } || ViscousModel<M>;
 };
 
 }  // namespace granfv

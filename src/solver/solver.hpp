@@ -254,7 +254,7 @@ class Solver {
   std::vector<double> edge_cfl_radius_;       // per edge: cfl * the smaller inradius of its cells
   // a model with a viscous stress (models: viscosity()): its momentum diffusion through the
   // interior edges (solver/fluxes.cpp, add_viscous_fluxes)
-  static constexpr bool has_viscosity = requires(const Model m) { m.viscosity(); };
+  static constexpr bool has_viscosity = ViscousModel<Model>;
   double viscosity_ = 0.0;                    // the model's, 0: no viscous fluxes
   std::vector<std::array<double, 3>> edge_centroid_line_;  // per edge: (x_R - x_L) / |.|, 1 / |x_R - x_L|
   std::vector<double> edge_viscous_dt_;        // per edge: the step its viscous flux allows
@@ -266,7 +266,7 @@ class Solver {
   // next_; then they swap.
   // a transported mass fraction (the mixture's): its cell value Y = U[f] / U[0] travels with the
   // primitives, last, so the flux finds the donor's beside the reconstructed states
-  static constexpr bool has_fraction = Model::fraction_component >= 0;
+  static constexpr bool has_fraction = FractionModel<Model>;
   // primitives, surface, [Y], padded to 4 or 8 entries: a record never straddles two cache
   // lines, so a neighbour's gather reads one
   static constexpr int NS = NP + 1 + has_fraction <= 4 ? 4 : 8;

@@ -201,3 +201,13 @@ TYPED_TEST(ModelProperties, ImplicitStepNeverReversesSpeedsUpOrStartsMotion) {
 }
 
 }  // namespace
+
+// The optional hooks are in the concept: a model declares each whole or not at all.
+namespace {
+struct DryWithHalfAViscosity : DryModel {  // a viscosity without the least density that bounds its step
+  double viscosity() const { return 1.0; }
+};
+}  // namespace
+static_assert(ViscousModel<MixtureModel> && !ViscousModel<DryModel>);
+static_assert(FractionModel<MixtureModel> && !FractionModel<DryModel>);
+static_assert(!FlowModel<DryWithHalfAViscosity>, "a half-declared hook is refused by the concept");
