@@ -26,7 +26,7 @@ import plot_fields  # noqa: E402  (the VTU reader)
 DEG = math.pi / 180
 
 
-def chute_X(x):  # physical X of chute x on the Darmstadt profile (SPEC §2)
+def chute_X(x):  # physical X of chute x on the Darmstadt profile (docs/scheme.md, "Geometry")
     k = 40 * DEG / 0.1465
     if x <= 0.9335:
         return x * math.cos(40 * DEG)

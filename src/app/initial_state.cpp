@@ -1,4 +1,4 @@
-// The initial state of a scene (SPEC §3 and scenes.md): cell averages of the release.
+// The initial state of a scene (docs/obstacles.md gives the paper scenes' releases): cell averages of the release.
 #include <cmath>
 
 #include "app/simulation.hpp"

@@ -1,4 +1,4 @@
-// granfv: the command-line front (SPEC §6).
+// granfv: the command-line front (the README's "Commands").
 //   granfv mesh GEO [-o MSH] [-setnumber NAME VALUE]... [MESHING]
 //   granfv info MSH [MESHING]
 //   granfv run SCENE.toml [--out DIR] [--threads N] [--restart CKPT] [--quiet] [-setnumber NAME VALUE]... [--all-cells]

@@ -1,4 +1,4 @@
-// The chute's reference surface (SPEC §2): a curve r(x) = (X(x), Z(x)) in the vertical plane,
+// The chute's reference surface (docs/scheme.md, "Geometry"): a curve r(x) = (X(x), Z(x)) in the vertical plane,
 // parametrised by arc length x, times a straight cross-slope y. Inclination zeta(x) and
 // curvature kappa(x) = -dzeta/dx come from a list of segments: planes (constant zeta) and
 // circular arcs (zeta linear in x).

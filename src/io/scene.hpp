@@ -1,4 +1,4 @@
-// Scene files (TOML, SPEC §6, scenes.md): everything a run depends on. read_scene validates the
+// Scene files (TOML; the README's "Scenes"): everything a run depends on. read_scene validates the
 // whole file before anything is written: unknown keys, missing keys, wrong types and values out
 // of range are InputErrors naming the file, the key and its line.
 #pragma once

@@ -1,4 +1,4 @@
-// VTU time series for ParaView (SPEC §5): one compressed binary .vtu per output time, through
+// VTU time series for ParaView (the README lists a run's files): one compressed binary .vtu per output time, through
 // VTK's XML writer, and a .pvd collection that always lists only complete files. Every file is
 // written to a temporary name and renamed.
 #pragma once
@@ -19,7 +19,7 @@ struct CellField {
 };
 
 // Writes the mesh with cell fields; point data "bed". physical: points on the bent chute
-// (SPEC §2 embedding with e = b), else the flat (x, y, b) frame. The points, triangles and bed
+// (the chute's embedding with e = b, docs/scheme.md "Geometry"), else the flat (x, y, b) frame. The points, triangles and bed
 // are built once per writer; each file adds only its fields.
 // With `cells`, a piece (a distributed rank's, docs/distributed.md): only those cells (and the
 // nodes they use), each field's values those cells' in their order, and the cells' indices in

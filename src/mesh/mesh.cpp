@@ -32,7 +32,7 @@ std::string point(const RawMesh& m, int n) {
 }
 
 // Hilbert-curve key of a point in the bounding box, 16 bits per axis: cells sorted by it are
-// neighbours in memory as in space (ARCHITECTURE.md: gmsh's order is poor for caches; measured in
+// neighbours in memory as in space (gmsh's order is poor for caches; measured in
 // docs/performance.md). The classic xy -> d map (Hilbert 1891; Warren, Hacker's Delight 16).
 std::uint64_t hilbert(double x, double y, double x0, double y0, double scale) {
   constexpr std::uint32_t n = 1u << 16;

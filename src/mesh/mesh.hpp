@@ -1,6 +1,6 @@
 // The triangulated chute in the flat (x, y) plane, structure of arrays, with the geometry the
 // finite-volume scheme needs precomputed (deal.II step-69's "OfflineData").
-// Node bed elevation b comes from the mesh node's third coordinate (SPEC §2).
+// Node bed elevation b comes from the mesh node's third coordinate (docs/scheme.md, "Geometry").
 #pragma once
 #include <array>
 #include <string>
@@ -74,7 +74,7 @@ struct MeshCheck {  // a validation verdict: empty problems means valid
   bool ok() const { return problems.empty(); }
 };
 
-// Validates the raw triangulation's projection onto (x, y) (SPEC §2): triangles present,
+// Validates the raw triangulation's projection onto (x, y) (docs/scheme.md, "Geometry"): triangles present,
 // no degenerate or inverted triangles, no folded or overlapping projection, every boundary
 // edge named. Throws InputError naming the file and the first problems found.
 Mesh build_mesh(const RawMesh& raw, bool renumber = true);

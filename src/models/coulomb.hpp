@@ -1,4 +1,4 @@
-// Coulomb friction as an implicit projection (Mangeney-Castelnau et al. 2003; SPEC §4): with the
+// Coulomb friction as an implicit projection (Mangeney-Castelnau et al. 2003; docs/scheme.md): with the
 // tentative momentum q* and the friction impulse P = tau mu N per unit area, q = 0 if |q*| <= P,
 // else q* (1 - P/|q*|). It never reverses nor starts motion. Shared by the models; T is double or
 // a Batch of cells (common/batch.hpp).

@@ -1,4 +1,4 @@
-// Dry granular flow, Savage–Hutter type (paper eqs. 25–29; SPEC §3.1). Physics only.
+// Dry granular flow, Savage–Hutter type (paper eqs. 25–29; docs/scheme.md, "The equations discretised"). Physics only.
 //   U = (h, hu, hv),  F·n = (h u_n, hu u_n + p n_x, hv u_n + p n_y),  p = g cos(zeta) h²/2.
 //   Sources: s = h g sin(zeta) e_x - (u/|u|) tan(delta) N - g cos(zeta) h grad b,
 //   N = max(0, h (g cos zeta + kappa u²)) (lift-off over convex bends clamps it at 0).

@@ -1,5 +1,5 @@
 // Saturated grain–fluid mixture with granular dilatancy and pore-fluid pressure feedback
-// (paper eqs. 15–24; SPEC §3.2). Physics only.
+// (paper eqs. 15–24; docs/mixture.md). Physics only.
 //   U = (m, m_s, m u, m v), m = rho h, m_s = rho_s h (partial densities rho_s = rho_s~ phi,
 //   rho_f = rho_f~ (1 - phi), rho = rho_s + rho_f); h = m_s/rho_s~ + (m - m_s)/rho_f~.
 //   F·n = (m u_n, m_s u_n, m u u_n + p n_x, m v u_n + p n_y), p = rho g cos(zeta) h²/2.
@@ -175,7 +175,7 @@ struct MixtureModel {
     S[MU] = param.gravity * s.sin_zeta * U[M];
   }
 
-  // The coupled closure for depth h, speed |u|, solid fraction phi (SPEC §3.2). T: double, or a
+  // The coupled closure for depth h, speed |u|, solid fraction phi (docs/mixture.md). T: double, or a
   // Batch of cells (every branch is computed and selected lane by lane).
   template <class T>
   BasicMixtureClosure<T> closure(T h, T speed, T phi, T cos_zeta) const {
@@ -270,7 +270,7 @@ struct MixtureModel {
     implicit_step<double>(U, U_stage, s.cos_zeta, s.kappa, tau);
   }
 
-  // model fields for the outputs (SPEC §3.2): lambda = p_bed / (rho g h c) (0: depleted pore
+  // model fields for the outputs (docs/mixture.md): lambda = p_bed / (rho g h c) (0: depleted pore
   // pressure, 1: full liquefaction)
   static constexpr int n_outputs = 5;
   static constexpr std::array<const char*, 5> output_names{"phi_s", "p_bed", "lambda", "rho", "tan_psi"};

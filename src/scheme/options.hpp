@@ -1,4 +1,4 @@
-// Options of the central-upwind scheme (SPEC §4). Every one is a scene key under [numerics].
+// Options of the central-upwind scheme (docs/scheme.md). Every one is a scene key under [numerics].
 #pragma once
 #include <string>
 

@@ -1,4 +1,4 @@
-// The active set (SPEC §4, docs/scheme.md): the cells and edges a step computes. It is built once
+// The active set (docs/scheme.md, "The active set"): the cells and edges a step computes. It is built once
 // per step for all its stages: the cells within `rings` (the stages) neighbours of a seed — a
 // cell with material that is not a frozen film, or beside a boundary bringing material in — and
 // the edges with a cell within rings - 1 of one on either side. Every other cell is dry with dry

@@ -199,7 +199,7 @@ void Solver<Model>::reconstruct_cells(const int* cells, int count) {
       }
     }
     // values at the edge points, and the well-balanced bed source
-    //   -weight grad b = -weight grad w + grad(pressure)   (SPEC §4), cell average:
+    //   -weight grad b = -weight grad w + grad(pressure)   (docs/scheme.md), cell average:
     //   (1/|T|) sum_edges l sum_g w_g p_c(h_g) n  -  weight(U_c) grad w_c
     // p_c(h_g): the pressure of the edge point's depth with the cell's other primitives and
     // cos zeta, so the source's coefficient is the cell's weight: it tends to -weight grad b.

@@ -1,5 +1,5 @@
 // The semi-discrete central-upwind finite-volume solver on triangles, one class for every model
-// (ARCHITECTURE.md: "one solver, templated on the model"). A step is a fixed sequence of named,
+// (one solver, templated on the model). A step is a fixed sequence of named,
 // timed phases: primitives, reconstruct, flux, update (sources, friction, SSP combination).
 #pragma once
 #include <array>

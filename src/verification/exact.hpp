@@ -1,4 +1,4 @@
-// Exact solutions the scheme is verified against (../shared/design/references.md), in the
+// Exact solutions the scheme is verified against (docs/accuracy.md), in the
 // chute's slope-aligned coordinates, g = 9.81 unless given. Each names its source.
 #pragma once
 #include <array>

@@ -131,7 +131,7 @@ void expect_exactly_at_rest_for_10_seconds(Solver<DryModel>& s) {
   }
 }
 
-// Prandtl-Meyer function of the shallow-water equations (references.md), radians.
+// Prandtl-Meyer function of the shallow-water equations (docs/stability.md, "The theory"), radians.
 double prandtl_meyer(double F) { return std::sqrt(3.0) * std::atan(std::sqrt((F * F - 1) / 3)) - std::atan(std::sqrt(F * F - 1)); }
 
 }  // namespace
@@ -198,7 +198,7 @@ TEST(Stress, GrainFreeRegionBehindABlockStaysEmptyWithoutOvershoot) {
   Case c(sc);
   Solver<DryModel>& s = *c.solver;
   const double h0 = 0.01, u0 = 0.9, F = u0 / std::sqrt(g * std::cos(30 * deg) * h0);
-  // behind a corner the flow turns at most nu(inf) - nu(F) (references.md): the region behind
+  // behind a corner the flow turns at most nu(inf) - nu(F) (docs/stability.md): the region behind
   // the block within that angle of its rear corners receives no grains
   const double turn = M_PI / 2 * (std::sqrt(3.0) - 1) - prandtl_meyer(F);
   EXPECT_NEAR(turn / deg, 34.2, 0.5);
@@ -281,7 +281,7 @@ TEST(Stress, DamBreaksWithRatioOneMillionAndOntoDryBed) {
 }
 
 // 6. Deceleration never reversing the flow: Friction.UniformLayerStopsAtTheExactTimeWithoutReversing
-// (tests/verification) checks it step by step on the layer of references.md.
+// (tests/verification) checks it step by step on the layer of docs/stability.md.
 
 // 7. Lift-off over a convex bend.
 TEST(Stress, LiftOffOverAConvexBendStaysFiniteAndPositive) {
@@ -355,7 +355,7 @@ TEST(Stress, DamBreakOnSliversGradedAndAnisotropicMeshesIsStable) {
   }
 }
 
-// 10. An oblique shock at a wedge: angle and depth ratio against theory (references.md).
+// 10. An oblique shock at a wedge: angle and depth ratio against theory (docs/stability.md).
 TEST(Stress, ObliqueShockAtAWedgeStandsAtTheTheoreticalAngle) {
   const double h1 = 0.01, F1 = 3.0;
   for (const double theta_deg : {10.0, 20.0}) {

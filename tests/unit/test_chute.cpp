@@ -18,7 +18,7 @@ TEST(Chute, InclinationAndCurvatureOfTheDarmstadtChute) {
   EXPECT_DOUBLE_EQ(c.zeta(0.3), 40 * deg);
   EXPECT_NEAR(c.zeta(0.9335 + 0.1465 / 2), 20 * deg, 1e-14);
   EXPECT_DOUBLE_EQ(c.zeta(1.5), 0.0);
-  EXPECT_NEAR(c.kappa(1.0), 40 * deg / 0.1465, 1e-12);  // ~4.77 1/m, SPEC §2
+  EXPECT_NEAR(c.kappa(1.0), 40 * deg / 0.1465, 1e-12);  // ~4.77 1/m (docs/scheme.md, "Geometry")
   EXPECT_NEAR(c.kappa(1.0), 4.765, 1e-3);
   EXPECT_EQ(c.kappa(0.5), 0.0);
   EXPECT_EQ(c.kappa(1.5), 0.0);

@@ -1,5 +1,5 @@
 // The exact solutions of src/verification/exact.hpp against the numbers published with them
-// (../shared/design/references.md) and against the equations they solve.
+// (docs/accuracy.md) and against the equations they solve.
 #include <gtest/gtest.h>
 
 #include <cmath>

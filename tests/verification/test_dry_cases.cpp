@@ -1,5 +1,5 @@
 // Verification of the dry model and the scheme against exact properties and solutions
-// (SPEC §7, ../shared/design/references.md), on gmsh unstructured triangles.
+// (docs/accuracy.md), on gmsh unstructured triangles.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -104,7 +104,7 @@ TEST(Friction, HeapBelowItsFrictionAngleStaysExactlyAtRest) {
 }
 
 TEST(Friction, UniformLayerStopsAtTheExactTimeWithoutReversing) {
-  // references.md: zeta = 20, delta = 24 degrees, u0 = 2 m/s decelerates at
+  // docs/stability.md, "The theory the cases check": zeta = 20, delta = 24 degrees, u0 = 2 m/s decelerates at
   // g cos zeta (tan delta - tan zeta) and stops after 2.66997 s; then stays at rest. At no step
   // does any cell's momentum grow or change sign (stress case 6, docs/stability.md).
   const Mesh mesh = test::rectangle(0, 1, 0, 0.2, 0.05, nullptr, {"wall", "outflow", "wall", "outflow"});
