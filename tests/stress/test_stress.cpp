@@ -22,7 +22,8 @@ using namespace granfv;
 
 namespace {
 
-constexpr double deg = M_PI / 180, g = 9.81;
+using test::deg;
+constexpr double g = 9.81;
 
 bool full_size() { return std::getenv("GRANFV_STRESS_FULL") != nullptr; }
 

@@ -15,7 +15,7 @@ using namespace granfv;
 
 namespace {
 
-constexpr double deg = M_PI / 180;
+using test::deg;
 
 DryModel::Parameters law(const char* name, double delta, std::array<double, 4> values) {
   DryModel::Parameters p;

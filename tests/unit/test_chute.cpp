@@ -2,15 +2,14 @@
 
 #include <cmath>
 
+#include "test_support.hpp"
 #include "chute/profile.hpp"
 
 using namespace granfv;
 
 namespace {
-constexpr double deg = M_PI / 180;
-ChuteProfile darmstadt() {
-  return ChuteProfile({{0.9335, 40 * deg, 40 * deg}, {0.1465, 40 * deg, 0.0}, {0.835, 0.0, 0.0}});
-}
+using test::deg;
+ChuteProfile darmstadt() { return test::darmstadt_chute(); }
 }  // namespace
 
 TEST(Chute, InclinationAndCurvatureOfTheDarmstadtChute) {

@@ -4,12 +4,13 @@
 
 #include <cmath>
 
+#include "test_support.hpp"
 #include "verification/exact.hpp"
 
 using namespace granfv;
 
 namespace {
-constexpr double deg = M_PI / 180;
+using test::deg;
 }
 
 TEST(Exact, StokerMiddleStateMatchesSwashes) {

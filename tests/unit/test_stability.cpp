@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "test_support.hpp"
 #include "verification/stability.hpp"
 
 using namespace granfv;
@@ -14,7 +15,7 @@ using namespace granfv::verification;
 
 namespace {
 
-constexpr double deg = M_PI / 180;
+using test::deg;
 
 MixtureModel table1(double k1) {
   MixtureModel::Parameters p;  // paper Table 1 densities, drag 50, k = 1e-8

@@ -10,7 +10,28 @@
 #include "mesh/mesh.hpp"
 #include "solver/solver.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace granfv::test {
+
+inline constexpr double deg = M_PI / 180;  // degrees to radians
+
+// The paper's Darmstadt chute: a 40 degree incline of 0.9335 m, an arc of 0.1465 m to the
+// horizontal, a flat runout of 0.835 m (docs/scheme.md, "Geometry").
+inline ChuteProfile darmstadt_chute() {
+  return ChuteProfile({{0.9335, 40 * deg, 40 * deg}, {0.1465, 40 * deg, 0.0}, {0.835, 0.0, 0.0}});
+}
+
+// OpenMP's thread count for the parallel regions that follow (a build without OpenMP runs one).
+inline void set_threads(int n) {
+#ifdef _OPENMP
+  omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
 
 inline Mesh rectangle(double x0, double x1, double y0, double y1, double size,
                       std::function<double(double, double)> bed = nullptr,
@@ -44,6 +65,11 @@ inline std::vector<BoundaryCondition> walls_and_outflow(const Mesh& m) {
 }
 
 inline std::string source_path(const std::string& rel) { return std::string(GRANFV_SOURCE_DIR) + "/" + rel; }
+
+// The dam chute's mesh, coarse: wet/dry fronts, the obstacle, partially flooded cells.
+inline Mesh dam_mesh() {
+  return build_mesh(mesh_geo(source_path("geo/chute_dam.geo"), {{"size_far", 0.03}, {"size_near", 0.008}}));
+}
 
 // An empty directory under the system's temporary directory.
 inline std::string fresh_dir(const std::string& name) {

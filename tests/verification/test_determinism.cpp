@@ -14,16 +14,8 @@
 using namespace granfv;
 
 namespace {
-constexpr double deg = M_PI / 180;
-void set_threads(int n) {
-#ifdef _OPENMP
-  omp_set_num_threads(n);
-#else
-  (void)n;  // a build without OpenMP runs one thread whatever is asked
-#endif
-}
-const ChuteProfile darmstadt({ChuteSegment{0.9335, 40 * deg, 40 * deg}, ChuteSegment{0.1465, 40 * deg, 0.0},
-                              ChuteSegment{0.835, 0.0, 0.0}});
+using test::dam_mesh, test::deg, test::set_threads;
+const ChuteProfile darmstadt = test::darmstadt_chute();
 
 template <class Model>
 std::vector<double> run(const Mesh& mesh, const Model& model, bool active, int threads, long* active_steps = nullptr) {
@@ -41,11 +33,6 @@ std::vector<double> run(const Mesh& mesh, const Model& model, bool active, int t
   if (active_steps) *active_steps = s.active_cell_steps;
   set_threads(2);
   return std::vector<double>(s.cons(0), s.cons(0) + static_cast<std::size_t>(Model::n_cons) * mesh.n_cells);
-}
-
-// the dam chute, coarse: wet/dry fronts, the obstacle, partially flooded cells
-Mesh dam_mesh() {
-  return build_mesh(mesh_geo(test::source_path("geo/chute_dam.geo"), {{"size_far", 0.03}, {"size_near", 0.008}}));
 }
 }  // namespace
 

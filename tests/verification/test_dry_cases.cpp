@@ -12,7 +12,7 @@
 using namespace granfv;
 
 namespace {
-constexpr double deg = M_PI / 180;
+using test::deg;
 
 using test::walls;
 double mass(const Solver<DryModel>& s) { return test::total_mass(s); }

@@ -18,23 +18,12 @@
 using namespace granfv;
 
 namespace {
-constexpr double deg = M_PI / 180;
-const ChuteProfile darmstadt({ChuteSegment{0.9335, 40 * deg, 40 * deg}, ChuteSegment{0.1465, 40 * deg, 0.0},
-                              ChuteSegment{0.835, 0.0, 0.0}});
-void set_threads(int n) {
-#ifdef _OPENMP
-  omp_set_num_threads(n);
-#else
-  (void)n;
-#endif
-}
+using test::dam_mesh, test::deg, test::set_threads;
+const ChuteProfile darmstadt = test::darmstadt_chute();
 SchemeOptions local(int levels) {
   SchemeOptions opt;
   opt.time_levels = levels;
   return opt;
-}
-Mesh dam_mesh() {
-  return build_mesh(mesh_geo(test::source_path("geo/chute_dam.geo"), {{"size_far", 0.03}, {"size_near", 0.008}}));
 }
 Solver<DryModel> cap_on_dam_chute(const Mesh& mesh, const SchemeOptions& opt) {
   DryModel::Parameters p;

@@ -14,7 +14,7 @@
 using namespace granfv;
 
 namespace {
-constexpr double deg = M_PI / 180;
+using test::deg;
 using test::walls;
 MixtureModel::Parameters table1() {
   MixtureModel::Parameters p;
