@@ -1,6 +1,9 @@
 // What a run sets up from its scene (app/simulation.hpp): the mesh, the boundary conditions by
 // mesh name, and the scene's hash that a checkpoint must match.
+#include <algorithm>
+
 #include "app/simulation.hpp"
+#include "common/error.hpp"
 #include "io/checkpoint.hpp"
 #include "mesh/gmsh_io.hpp"
 
@@ -11,6 +14,14 @@ Mesh load_scene_mesh(const Scene& scene) {
 }
 
 std::vector<BoundaryCondition> boundary_conditions(const Scene& sc, const Mesh& mesh) {
+  // a boundary the scene names must be the mesh's (a typo would leave the meant one the default)
+  for (const auto& [name, spec] : sc.boundaries)
+    if (std::find(mesh.boundary_names.begin(), mesh.boundary_names.end(), name) == mesh.boundary_names.end()) {
+      std::string names;
+      for (const auto& n : mesh.boundary_names) names += (names.empty() ? "" : ", ") + n;
+      throw InputError(sc.file, "[boundaries] " + name, "the mesh " + sc.mesh_file + " has no boundary of this name (its boundaries: " +
+                                                           names + ")");
+    }
   std::vector<BoundaryCondition> bcs;
   for (const auto& name : mesh.boundary_names) {
     const BoundarySpec spec = sc.boundary_for(name, sc.mesh_file);

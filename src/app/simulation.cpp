@@ -395,8 +395,10 @@ class Run {
     if (!std::filesystem::is_directory(dir_, ec)) throw InputError(dir_, "", "the output directory is a file");
     for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
       const std::string f = entry.path().filename().string();
-      if (entry.is_directory(ec) && (is_output_name(f) || f == sc_.name + ".lock"))
-        throw InputError(entry.path().string(), "", "is a directory where the run writes a file of scene " + sc_.name);
+      const bool temporary = f.size() > 5 && f.ends_with(".part") && is_output_name(f.substr(0, f.size() - 5));
+      if (entry.is_directory(ec) && (is_output_name(f) || temporary || f == sc_.name + ".lock"))
+        throw InputError(entry.path().string(), "", std::string("is a directory where the run writes ") +
+                                                        (temporary ? "a temporary file" : "a file") + " of scene " + sc_.name);
     }
   }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -176,34 +177,61 @@ void RowFile::write(const std::string& rows) {
 
 OutputLock::OutputLock(const std::string& dir, const std::string& scene) {
   const std::string path = (std::filesystem::path(dir) / (scene + ".lock")).string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(path, "", "cannot create the run's lock file: " + os_error(errno));
-  const int locked = ::flock(fd_, LOCK_EX | LOCK_NB), err = errno;
-  if (locked != 0 && err != EWOULDBLOCK) return;  // a file system without locks (some network ones): run unlocked
-  if (locked != 0) {
+  // A released lock's file is removed: a process that opened it just before and locks it after
+  // holds a file no longer at the path, so it checks that its file is the path's and else tries
+  // again.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(path, "", "cannot create the run's lock file: " + os_error(errno));
+    const int locked = ::flock(fd_, LOCK_EX | LOCK_NB), err = errno;
+    if (locked != 0 && err != EWOULDBLOCK) {  // a file system without locks (some network ones): run unlocked
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
     char pid[32] = {};
     const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
+    std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string();
     while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-    throw InputError(dir, "", "another granfv run of scene " + scene + " (process " + holder +
-                                  ") is writing into this folder; wait for it to end or give another --out");
+    if (locked != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(dir, "", "another granfv run of scene " + scene + " (process " + (holder.empty() ? "?" : holder) +
+                                    ") is writing into this folder; wait for it to end or give another --out");
+    }
+    struct stat held {}, named {};
+    if (::fstat(fd_, &held) != 0 || ::stat(path.c_str(), &named) != 0 || held.st_ino != named.st_ino ||
+        held.st_dev != named.st_dev) {
+      ::close(fd_);  // the file was removed (released) between the open and the lock
+      fd_ = -1;
+      continue;
+    }
+    path_ = path;
+    if (!holder.empty())  // a killed run's lock: its process is gone, or it would hold the lock
+      std::fprintf(stderr, "granfv: taking over %s, left by process %s, which has ended\n", path.c_str(), holder.c_str());
+    const std::string me = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) == 0) {
+      const ssize_t ignored = ::pwrite(fd_, me.data(), me.size(), 0);
+      (void)ignored;
+    }
+    return;
   }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) == 0) {
-    const ssize_t ignored = ::pwrite(fd_, pid.data(), pid.size(), 0);
-    (void)ignored;
-  }
+  throw InputError(path, "", "cannot take the run's lock: its file keeps being replaced");
 }
 
-OutputLock::~OutputLock() {
-  if (fd_ >= 0) ::close(fd_);
+void OutputLock::release() {
+  if (fd_ < 0) return;
+  if (!path_.empty()) ::unlink(path_.c_str());  // while still held: no one else holds this file
+  ::close(fd_);
+  fd_ = -1;
 }
+
+OutputLock::~OutputLock() { release(); }
 
 OutputLock& OutputLock::operator=(OutputLock&& o) noexcept {
   if (this != &o) {
-    if (fd_ >= 0) ::close(fd_);
+    release();
+    path_ = std::move(o.path_);
     fd_ = o.fd_;
     o.fd_ = -1;
   }

@@ -52,18 +52,22 @@ class RowFile {
 };
 
 // An advisory lock (flock) on DIR/SCENE.lock for the lifetime of the object: a second run of the
-// same scene into the same folder is refused with InputError; other scenes are not affected.
+// same scene into the same folder is refused with InputError; other scenes are not affected. The
+// file holds the holder's process id and is removed when the lock is released; one left by a
+// killed run is taken over, with a line on stderr naming the process that is gone.
 class OutputLock {
  public:
   OutputLock() = default;
   OutputLock(const std::string& dir, const std::string& scene);
   ~OutputLock();
-  OutputLock(OutputLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  OutputLock(OutputLock&& o) noexcept : path_(std::move(o.path_)), fd_(o.fd_) { o.fd_ = -1; }
   OutputLock& operator=(OutputLock&& o) noexcept;
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
 
  private:
+  void release();
+  std::string path_;
   int fd_ = -1;
 };
 

@@ -419,7 +419,7 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   // [time]
   Section time(path, "time", sub(path, root, "time", true),
                {"end", "output_interval", "output_times", "max_steps", "min_time_step"});
-  sc.end_time = time.number("end", 0.0, INFINITY, " s");
+  sc.end_time = time.number("end", 1e-9, INFINITY, " s");  // a run of no time is a slip
   sc.output_interval_given = time.has("output_interval");
   sc.output_interval = time.number_or("output_interval", sc.end_time, 1e-12, INFINITY, " s");
   if (sc.end_time / sc.output_interval > Scene::max_outputs)
@@ -469,6 +469,17 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   o.dry_depth = num.number_or("dry_depth", defaults.dry_depth, 0.0, 1.0, " m");
   o.speed_limit_depth = num.number_or("speed_limit_depth", defaults.speed_limit_depth, 0.0, 1.0, " m");
   o.max_speed = num.number_or("max_speed", defaults.max_speed, 1e-9, INFINITY, " m/s");
+  // a speed the run would stop at from its first step: refused here, before anything is written
+  const auto too_fast = [&](const std::array<double, 2>& v) {
+    if (!(std::hypot(v[0], v[1]) > o.max_speed)) return std::string();
+    std::ostringstream m;
+    m << "a speed of " << std::hypot(v[0], v[1]) << " m/s, above [numerics] max_speed (" << o.max_speed << " m/s)";
+    return m.str();
+  };
+  if (const auto why = too_fast(sc.initial.velocity); !why.empty()) init.fail("velocity", why);
+  for (const auto& [name, b] : sc.boundaries)
+    if (const auto why = too_fast({b.velocity[0], b.velocity[1]}); !why.empty())
+      throw InputError(path, "[boundaries." + name + "] velocity", why);
   o.draining = num.boolean("draining", true);
   o.wet_dry_reconstruction = num.boolean("wet_dry_reconstruction", true);
   o.rest_preserving = num.boolean("rest_preserving", true);

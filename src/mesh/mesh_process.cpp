@@ -4,10 +4,13 @@
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -50,13 +53,38 @@ const std::string& mesh_worker() { return worker_executable; }
 void set_mesh_limits(const MeshLimits& limits) { limits_now = limits; }
 const MeshLimits& mesh_limits() { return limits_now; }
 
+namespace {
+
+// The folders of granfv processes that were killed (their `owner` names a process that has
+// ended; without one, an hour old): removed, this user's only.
+void clear_dead_folders(const std::string& base) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(base, ec)) {
+    const std::string name = entry.path().filename().string();
+    struct stat st {};
+    if (!name.starts_with("granfv-mesh-") || ::lstat(entry.path().c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
+        st.st_uid != ::getuid())
+      continue;
+    std::ifstream owner(entry.path() / "owner");
+    long pid = 0;
+    const bool dead = (owner >> pid) ? pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH
+                                     : std::time(nullptr) - st.st_mtime > 3600;
+    if (dead) std::filesystem::remove_all(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
 TempDirectory::TempDirectory() {
-  const char* base = std::getenv("TMPDIR");
-  std::string pattern = std::string(base && *base ? base : "/tmp") + "/granfv-mesh-XXXXXX";
+  const char* base_env = std::getenv("TMPDIR");
+  const std::string base = base_env && *base_env ? base_env : "/tmp";
+  clear_dead_folders(base);
+  std::string pattern = base + "/granfv-mesh-XXXXXX";
   std::vector<char> buf(pattern.begin(), pattern.end());
   buf.push_back('\0');
   if (!::mkdtemp(buf.data())) throw InputError(pattern, "", std::string("cannot create a temporary directory: ") + std::strerror(errno));
   path_ = buf.data();
+  std::ofstream(path_ + "/owner") << ::getpid() << "\n";  // for clear_dead_folders of a later process
 }
 
 TempDirectory::~TempDirectory() {

@@ -35,7 +35,8 @@ void write_raw_mesh(const std::string& path, const RawMesh& raw);
 RawMesh read_raw_mesh(const std::string& path, const std::string& source);
 RawMesh parse_raw_mesh(const std::string& data, const std::string& source);
 
-// A fresh private directory under $TMPDIR (or /tmp), removed with everything in it at the end.
+// A fresh private directory under $TMPDIR (or /tmp), removed with everything in it at the end;
+// the ones that killed granfv processes left are removed when the next is made.
 class TempDirectory {
  public:
   TempDirectory();

@@ -424,6 +424,34 @@ case("stability without a slope", ["stability", f"{SRC}/scenes/usgs_flume.toml",
 case("an unknown command", ["frobnicate"], 2, "subcommand")
 
 
+# ---- 8b. inputs that ran to the end, or wrote what they should not (issue 37's escapes) ------
+s, o = scene_with("[time]", '[boundaries]\noutflw = "wall"\n[time]', "boundary_typo")
+case("a boundary the mesh does not have (a typo)", run(s, o), 2, "[boundaries] outflw: the mesh", out=o)
+s, o = scene_with("end = 0.05", "end = 0", "end_zero")
+case("[time] end = 0", run(s, o), 2, "[time] end: expected a number >= 1e-09", out=o)
+s, o = scene_with("velocity = [0.0, 0.0]", "velocity = [1e308, 0.0]", "velocity_huge")
+case("an initial speed of 1e308 m/s", run(s, o), 2, "above [numerics] max_speed", out=o)
+dd = new_dir("part_dir")
+part_out = os.path.join(dd, "out")
+os.makedirs(os.path.join(part_out, "base_0000.vtu.part"))
+case("a stale temporary that is a directory", run(write(os.path.join(dd, "s.toml"), BASE), part_out), 2,
+     "is a directory where the run writes a temporary file", out=part_out)
+dd = new_dir("stale_lock")
+stale_out = os.path.join(dd, "out")
+os.makedirs(stale_out)
+gone = subprocess.Popen(["true"])
+gone.wait()  # a process id that has ended
+write(os.path.join(stale_out, "base.lock"), f"{gone.pid}\n")
+case("a killed run's lock is taken over, and removed at the end",
+     run(write(os.path.join(dd, "s.toml"), BASE), stale_out), 0, f"left by process {gone.pid}, which has ended",
+     check=lambda: "the lock stayed" if os.path.exists(os.path.join(stale_out, "base.lock")) else "")
+dead_folder = os.path.join(tempfile.gettempdir(), f"granfv-mesh-hostile-{os.getpid()}")
+os.makedirs(dead_folder, exist_ok=True)
+write(os.path.join(dead_folder, "owner"), f"{gone.pid}\n")
+case("a killed process's mesh folder is cleared at the next meshing",
+     ["mesh", plain, "-o", os.path.join(d, "cleared", "m.msh"), "-setnumber", "size_far", "0.1"], 0, "triangles",
+     check=lambda: f"{dead_folder} stayed" if os.path.exists(dead_folder) else "")
+
 # ---- 9. signals before the run's loop ----------------------------------------------------------
 def run_signalled(args, delay, sig):
     p = subprocess.Popen([GRANFV, *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
