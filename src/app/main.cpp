@@ -22,6 +22,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <thread>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -555,6 +556,14 @@ int run_command(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+  // more threads than 8 per core never pays, and a few hundred can exhaust a memory limit inside
+  // OpenMP, which then ends the process with its own message
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (threads > static_cast<int>(8 * cores)) {
+    std::fprintf(stderr, "granfv: error: command line: --threads %d: expected at most %u (8 per core of this machine's %u)\n",
+                 threads, 8 * cores, cores);
+    return 2;
   }
 #ifdef _OPENMP
   if (threads > 0) omp_set_num_threads(threads);

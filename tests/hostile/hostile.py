@@ -404,6 +404,8 @@ case("mesh: a .msh given to mesh", ["mesh", MESH, "-o", os.path.join(d, "o", "m.
      out=os.path.join(d, "o"))
 case("run: --threads -1", run(s, os.path.join(d, "o"), "--threads", "-1"), 2, "--threads", out=os.path.join(d, "o"))
 case("run: --threads x", run(s, os.path.join(d, "o"), "--threads", "x"), 2, "--threads", out=os.path.join(d, "o"))
+case("run: --threads 1000 (OpenMP would end the process under a memory limit)", run(s, os.path.join(d, "o"), "--threads", "1000"),
+     2, "--threads 1000: expected at most", out=os.path.join(d, "o"))
 case("run: --mesh-time-limit 0", run(s, os.path.join(d, "o"), "--mesh-time-limit", "0"), 2, "--mesh-time-limit",
      out=os.path.join(d, "o"))
 case("run: --max-triangles 0", run(s, os.path.join(d, "o"), "--max-triangles", "0"), 2, "--max-triangles",
