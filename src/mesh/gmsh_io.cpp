@@ -170,11 +170,53 @@ RawMesh read_msh(const std::string& path) {
 
 void show_gmsh_errors(bool on) { gmsh_terminal = on; }
 
+// Refuses, before the surfaces are meshed, a .geo whose sizes ask for far more triangles than
+// --max-triangles allows: at least the bounding box's area over an equilateral triangle of the
+// curves' coarsest edge (an under-estimate for a domain that fills its box; refused above 4
+// times the limit, so that no mesh the limit allows is refused on the estimate).
+static void refuse_too_many_triangles(const std::string& source) {
+  std::vector<std::size_t> tags;
+  std::vector<double> coords, params;
+  gmsh::model::mesh::getNodes(tags, coords, params, -1, -1, true, false);
+  if (tags.empty()) return;
+  std::map<std::size_t, std::size_t> at;
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    at[tags[i]] = i;
+    x0 = std::min(x0, coords[3 * i]), x1 = std::max(x1, coords[3 * i]);
+    y0 = std::min(y0, coords[3 * i + 1]), y1 = std::max(y1, coords[3 * i + 1]);
+  }
+  std::vector<std::size_t> lines, line_nodes;
+  gmsh::model::mesh::getElementsByType(1, lines, line_nodes, -1);
+  double coarsest = 0.0;
+  for (std::size_t k = 0; k + 1 < line_nodes.size(); k += 2) {
+    const std::size_t a = at.at(line_nodes[k]), b = at.at(line_nodes[k + 1]);
+    coarsest = std::max(coarsest, std::hypot(coords[3 * b] - coords[3 * a], coords[3 * b + 1] - coords[3 * a + 1]));
+  }
+  if (!(coarsest > 0.0)) return;
+  const double estimate = (x1 - x0) * (y1 - y0) / (std::sqrt(3.0) / 4.0 * coarsest * coarsest);
+  const double limit = static_cast<double>(mesh_limits().max_triangles);
+  if (estimate > 4.0 * limit) {
+    std::ostringstream m;
+    m << "its sizes ask for about " << std::llround(estimate) << " triangles (" << coarsest
+      << " m at the coarsest on its curves), far more than the limit of " << mesh_limits().max_triangles
+      << " (--max-triangles): larger sizes";
+    throw InputError(source, "", m.str());
+  }
+}
+
 RawMesh mesh_geo_in_process(const std::string& geo_path, const GeoParameters& parameters, const std::string& msh_tmp,
                             double msh_version) {
   GmshSession session(parameters);
   try {
     gmsh::open(geo_path);
+    gmsh::model::mesh::generate(1);  // the curves first: their spacing bounds the triangles' count
+  } catch (...) {
+    throw InputError(geo_path, "", "gmsh failed to mesh it: " + gmsh_error());
+  }
+  refuse_too_many_triangles(geo_path);
+  try {
+    gmsh::model::mesh::clear();  // then the whole mesh at once, as without the estimate (the same bits)
     gmsh::model::mesh::generate(2);
   } catch (...) {
     throw InputError(geo_path, "", "gmsh failed to mesh it: " + gmsh_error());

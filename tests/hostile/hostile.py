@@ -212,9 +212,9 @@ case("run: a loop of 1e15 iterations", run(s, os.path.join(d, "o"), "--mesh-time
      out=os.path.join(d, "o"))
 d = new_dir("tiny")
 s = write(os.path.join(d, "scene.toml"), BASE.replace(MESH, f"{SRC}/geo/chute_plain.geo"))
-case("run: size_far = 1e-4 meshes without end", run(s, os.path.join(d, "o"), "-setnumber", "size_far", "1e-4",
-                                                     "--mesh-time-limit", "3"), 2, "longer than the limit",
-     out=os.path.join(d, "o"))
+case("run: size_far = 1e-4 asks for 5e8 triangles: refused on the estimate, within a second",
+     run(s, os.path.join(d, "o"), "-setnumber", "size_far", "1e-4", "--mesh-time-limit", "3"), 2,
+     "its sizes ask for about", out=os.path.join(d, "o"), timeout=3)
 case("run: --max-triangles 10", run(s, os.path.join(d, "o"), "-setnumber", "size_far", "0.1", "--max-triangles", "10"), 2,
      "more than the limit of 10", out=os.path.join(d, "o"))
 case("mesh: a negative mesh size", ["mesh", f"{SRC}/geo/chute_plain.geo", "-o", os.path.join(d, "o", "m.msh"),
