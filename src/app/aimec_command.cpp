@@ -33,43 +33,10 @@ std::string row(const std::string& name, double ref, double sim) {
   return line;
 }
 
-}  // namespace
-
-int command_aimec(const AimecCommand& c) {
-  const Raster dem = read_raster(c.dem, "the DEM (--dem)");
-  const ShapeFile path = read_shapes(c.path, ShapeKind::line, "the avalanche path (--path)");
-  if (!same_crs(dem.grid.crs_wkt, path.crs_wkt))
-    throw InputError(c.path, "", "its CRS is not the DEM's (" + c.dem + "): reproject one of them");
-  std::optional<MapPoint> split;
-  if (!c.split.empty()) {
-    const ShapeFile points = read_shapes(c.split, ShapeKind::point, "the split point (--split)");
-    split = points.shapes.front().parts.front().front();
-  }
-  const std::string ref_ppr = result_file(c.reference, "ppr"), sim_ppr = result_file(c.simulation, "ppr");
-  if (ref_ppr.empty()) throw InputError(c.reference + "_ppr.tif", "", "not found (nor .asc): the reference's peak pressure");
-  if (sim_ppr.empty()) throw InputError(c.simulation + "_ppr.tif", "", "not found (nor .asc): the simulation's peak pressure");
-
-  std::vector<Compared> fields;
-  std::vector<std::vector<double>> ref_values, sim_values;
-  PathGrid grid;
-  for (const auto& [type, unit] : {std::pair{"ppr", "kPa"}, {"pft", "m"}, {"pfv", "m/s"}}) {
-    const std::string rf = result_file(c.reference, type), sf = result_file(c.simulation, type);
-    if (rf.empty() || sf.empty()) continue;
-    const Raster ref = read_raster(rf, std::string("the reference's ") + type);
-    const Raster sim = read_raster(sf, std::string("the simulation's ") + type);
-    if (fields.empty()) {
-      const double cell = c.options.cell_size > 0 ? c.options.cell_size : ref.grid.cell_x;
-      grid = make_path_grid(dem, path.shapes.front().parts.front(), split, c.options, cell, c.path);
-    }
-    ref_values.push_back(along_path(ref, grid));
-    sim_values.push_back(along_path(sim, grid));
-    fields.push_back({type, unit, analyse_field(ref_values.back(), grid), analyse_field(sim_values.back(), grid)});
-  }
+// The table on stdout, and the summary and sections CSVs when asked for.
+void report(const AimecCommand& c, const PathGrid& grid, const std::vector<Compared>& fields, const Runout& rr,
+            const Runout& rs, const AreaComparison& areas) {
   const double thr = c.options.threshold;
-  const Runout rr = find_runout(ref_values[0], fields[0].reference, grid, thr);
-  const Runout rs = find_runout(sim_values[0], fields[0].simulation, grid, thr);
-  const AreaComparison areas = compare_areas(ref_values[0], sim_values[0], grid, thr);
-
   std::ostringstream out, summary;
   char line[300];
   std::snprintf(line, sizeof line,
@@ -118,6 +85,43 @@ int command_aimec(const AimecCommand& c) {
     write_file_atomically(c.sections_csv, csv.str());
   }
   std::fputs(out.str().c_str(), stdout);
+}
+
+}  // namespace
+
+int command_aimec(const AimecCommand& c) {
+  const Raster dem = read_raster(c.dem, "the DEM (--dem)");
+  const ShapeFile path = read_shapes(c.path, ShapeKind::line, "the avalanche path (--path)");
+  if (!same_crs(dem.grid.crs_wkt, path.crs_wkt))
+    throw InputError(c.path, "", "its CRS is not the DEM's (" + c.dem + "): reproject one of them");
+  std::optional<MapPoint> split;
+  if (!c.split.empty()) {
+    const ShapeFile points = read_shapes(c.split, ShapeKind::point, "the split point (--split)");
+    split = points.shapes.front().parts.front().front();
+  }
+  const std::string ref_ppr = result_file(c.reference, "ppr"), sim_ppr = result_file(c.simulation, "ppr");
+  if (ref_ppr.empty()) throw InputError(c.reference + "_ppr.tif", "", "not found (nor .asc): the reference's peak pressure");
+  if (sim_ppr.empty()) throw InputError(c.simulation + "_ppr.tif", "", "not found (nor .asc): the simulation's peak pressure");
+
+  std::vector<Compared> fields;
+  std::vector<std::vector<double>> ref_values, sim_values;
+  PathGrid grid;
+  for (const auto& [type, unit] : {std::pair{"ppr", "kPa"}, {"pft", "m"}, {"pfv", "m/s"}}) {
+    const std::string rf = result_file(c.reference, type), sf = result_file(c.simulation, type);
+    if (rf.empty() || sf.empty()) continue;
+    const Raster ref = read_raster(rf, std::string("the reference's ") + type);
+    const Raster sim = read_raster(sf, std::string("the simulation's ") + type);
+    if (fields.empty()) {
+      const double cell = c.options.cell_size > 0 ? c.options.cell_size : ref.grid.cell_x;
+      grid = make_path_grid(dem, path.shapes.front().parts.front(), split, c.options, cell, c.path);
+    }
+    ref_values.push_back(along_path(ref, grid));
+    sim_values.push_back(along_path(sim, grid));
+    fields.push_back({type, unit, analyse_field(ref_values.back(), grid), analyse_field(sim_values.back(), grid)});
+  }
+  const double thr = c.options.threshold;
+  report(c, grid, fields, find_runout(ref_values[0], fields[0].reference, grid, thr),
+         find_runout(sim_values[0], fields[0].simulation, grid, thr), compare_areas(ref_values[0], sim_values[0], grid, thr));
   return 0;
 }
 

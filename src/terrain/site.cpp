@@ -197,20 +197,16 @@ double Site::bed(double x, double y) const {
   return z;
 }
 
-Site read_site(const SiteSpec& spec) {
-  if (!(spec.size > 0.0)) throw InputError(spec.dem, spec.key_prefix + "size", "expected a triangle size > 0 m");
-  if (spec.release_size < 0.0) throw InputError(spec.dem, spec.key_prefix + "release-size", "expected a size >= 0 m");
-  Site site;
-  site.dem = read_raster(spec.dem, "the DEM");
-  site.crs_wkt = site.dem.grid.crs_wkt;
-  std::string crs_source = "the DEM (" + spec.dem + ")";
+namespace {
+
+// The domain polygon: the DEM's data 1.5 cells in (so that the bed's bilinear interpolation has
+// four cells everywhere), or a given polygon on the data, or a corridor along a path line;
+// simplified so that it has no edges much shorter than a triangle.
+Geometry domain_of(const SiteSpec& spec, Site& site, std::string& crs_source) {
   const double cell = std::max(site.dem.grid.cell_x, site.dem.grid.cell_y);
-  GdalSession gdal;
   const Geometry data = data_outline(site.dem, spec.dem);
-  // 1.5 cells inside the data, so that the bed's bilinear interpolation has four cells everywhere
   Geometry inner = largest_part(Geometry(data->Buffer(-1.5 * cell)).get());
   if (!inner) throw InputError(spec.dem, "", "its data is too narrow to hold a domain (under three cells wide)");
-
   Geometry domain;
   if (!spec.domain.empty()) {
     const ShapeFile file = read_shapes(spec.domain, ShapeKind::polygon, "the domain polygon");
@@ -236,40 +232,54 @@ Site read_site(const SiteSpec& spec) {
   }
   if (!domain || domain->toPolygon()->get_Area() <= 0.0)
     throw InputError(spec.domain.empty() ? spec.dem : spec.domain, "", "the domain has no area on the DEM's data");
-  // edges no shorter than about a triangle: the outline of cells would give one per cell edge
-  domain = largest_part(Geometry(domain->SimplifyPreserveTopology(std::min(0.5 * spec.size, cell))).get());
+  return largest_part(Geometry(domain->SimplifyPreserveTopology(std::min(0.5 * spec.size, cell))).get());
+}
+
+// The releases, each inside the domain, with its slope-normal thickness.
+void read_releases(const SiteSpec& spec, const OGRGeometry& domain, Site& site, std::string& crs_source) {
+  const ShapeFile file = read_shapes(spec.release, ShapeKind::polygon, "the release areas");
+  require_same_crs(site, crs_source, file);
+  for (std::size_t i = 0; i < file.shapes.size(); ++i) {
+    const auto where = "feature " + std::to_string(file.shapes[i].feature);
+    const OGRPolygon release = polygon_of(file.shapes[i], false);
+    if (!release.Within(&domain)) {
+      const Geometry outside(release.Difference(&domain));
+      throw InputError(spec.release, where, "the release reaches outside the domain (the DEM's data" +
+                                                std::string(spec.domain.empty() ? "" : " and the domain polygon") + ")" +
+                                                some_point(outside.get()));
+    }
+    double thickness = 0.0;
+    if (spec.release_thickness) {
+      thickness = *spec.release_thickness;
+    } else if (const auto v = file.number(i, "thickness")) {
+      thickness = *v;
+    } else {
+      throw InputError(spec.release, where, "has no 'thickness' attribute: give the release thickness (" + spec.key_prefix +
+                                                "release-thickness) or the attribute");
+    }
+    if (!(thickness > 0.0 && thickness < 1000.0))
+      throw InputError(spec.release, where, "a release thickness of " + std::to_string(thickness) + " m: expected 0 < h < 1000 m");
+    site.releases.push_back(file.shapes[i]);
+    site.release_thickness.push_back(thickness);
+  }
+}
+
+}  // namespace
+
+Site read_site(const SiteSpec& spec) {
+  if (!(spec.size > 0.0)) throw InputError(spec.dem, spec.key_prefix + "size", "expected a triangle size > 0 m");
+  if (spec.release_size < 0.0) throw InputError(spec.dem, spec.key_prefix + "release-size", "expected a size >= 0 m");
+  Site site;
+  site.dem = read_raster(spec.dem, "the DEM");
+  site.crs_wkt = site.dem.grid.crs_wkt;
+  std::string crs_source = "the DEM (" + spec.dem + ")";
+  GdalSession gdal;
+  const Geometry domain = domain_of(spec, site, crs_source);
   const OGRLinearRing* ring = domain->toPolygon()->getExteriorRing();
   for (int i = 0; i < ring->getNumPoints(); ++i) site.outline.push_back({ring->getX(i), ring->getY(i)});
   if (ring_area(site.outline) < 0) std::reverse(site.outline.begin(), site.outline.end());
   site.domain_area = std::abs(ring_area(site.outline));
-
-  if (!spec.release.empty()) {
-    const ShapeFile file = read_shapes(spec.release, ShapeKind::polygon, "the release areas");
-    require_same_crs(site, crs_source, file);
-    for (std::size_t i = 0; i < file.shapes.size(); ++i) {
-      const auto where = "feature " + std::to_string(file.shapes[i].feature);
-      const OGRPolygon release = polygon_of(file.shapes[i], false);
-      if (!release.Within(domain.get())) {
-        const Geometry outside(release.Difference(domain.get()));
-        throw InputError(spec.release, where, "the release reaches outside the domain (the DEM's data" +
-                                                  std::string(spec.domain.empty() ? "" : " and the domain polygon") + ")" +
-                                                  some_point(outside.get()));
-      }
-      double thickness = 0.0;
-      if (spec.release_thickness) {
-        thickness = *spec.release_thickness;
-      } else if (const auto v = file.number(i, "thickness")) {
-        thickness = *v;
-      } else {
-        throw InputError(spec.release, where, "has no 'thickness' attribute: give the release thickness (" +
-                                                  spec.key_prefix + "release-thickness) or the attribute");
-      }
-      if (!(thickness > 0.0 && thickness < 1000.0))
-        throw InputError(spec.release, where, "a release thickness of " + std::to_string(thickness) + " m: expected 0 < h < 1000 m");
-      site.releases.push_back(file.shapes[i]);
-      site.release_thickness.push_back(thickness);
-    }
-  }
+  if (!spec.release.empty()) read_releases(spec, *domain, site, crs_source);
   if (!spec.structures.empty()) {
     site.structures = read_structures(spec.structures, site, crs_source);
     for (std::size_t i = 0; i < site.structures.size(); ++i) {
