@@ -272,7 +272,7 @@ class Run {
     // temporaries (*.part) that a killed run of this scene left: exactly this scene's names
     for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
       const std::string f = entry.path().filename().string();
-      if (f.size() > 5 && f.ends_with(".part") && is_output_name(f.substr(0, f.size() - 5)) && !entry.is_directory())
+      if (is_output_temporary(f) && !entry.is_directory())
         std::filesystem::remove(entry.path());
     }
     pvd_ = std::make_unique<PvdWriter>(base_ + ".pvd");
@@ -389,13 +389,17 @@ class Run {
 
   // Names this run writes (a directory in the way would make the run fail later).
   bool is_output_name(const std::string& f) const { return is_scene_output(f, sc_.name); }
+  // NAME.part of such a name: a temporary of this run's writes
+  bool is_output_temporary(const std::string& f) const {
+    return f.size() > 5 && f.ends_with(".part") && is_output_name(f.substr(0, f.size() - 5));
+  }
   void check_output_targets() const {
     std::error_code ec;
     if (!std::filesystem::exists(dir_, ec)) return;
     if (!std::filesystem::is_directory(dir_, ec)) throw InputError(dir_, "", "the output directory is a file");
     for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
       const std::string f = entry.path().filename().string();
-      const bool temporary = f.size() > 5 && f.ends_with(".part") && is_output_name(f.substr(0, f.size() - 5));
+      const bool temporary = is_output_temporary(f);
       if (entry.is_directory(ec) && (is_output_name(f) || temporary || f == sc_.name + ".lock"))
         throw InputError(entry.path().string(), "", std::string("is a directory where the run writes ") +
                                                         (temporary ? "a temporary file" : "a file") + " of scene " + sc_.name);

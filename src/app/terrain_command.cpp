@@ -28,13 +28,10 @@ int command_mesh_terrain(const TerrainMeshCommand& c) {
   std::printf("releases: %zu, %.2f ha in plan on the mesh, %.1f m3 (thickness normal to the slope)\n", site.releases.size(),
               release_plan / 1e4, volume);
   for (const auto& st : site.structures) {
-    double tallest = 0.0;
-    for (std::size_t k = 0; k < st.line.size(); ++k)
-      tallest = std::max(tallest, st.crest[k] - site.dem.bilinear(st.line[k].x, st.line[k].y));
     int cells = 0;
     for (int k = 0; k < mesh.n_cells; ++k)
       cells += mesh.cell_region[k] >= 0 && mesh.region_names[mesh.cell_region[k]] == st.name;
-    std::printf("structure %s: up to %.2f m above the DEM, %d triangles\n", st.name.c_str(), tallest, cells);
+    std::printf("structure %s: up to %.2f m above the DEM, %d triangles\n", st.name.c_str(), st.height, cells);
   }
   std::printf("mesh: %d triangles (%.0f estimated), %zu nodes -> %s\n", mesh.n_cells, estimated_triangles(site, c.site),
               mesh.node_x.size(), c.msh_out.c_str());

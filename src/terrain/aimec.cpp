@@ -84,7 +84,6 @@ PathGrid make_path_grid(const Raster& dem, std::vector<MapPoint> path, const std
   PathGrid g;
   g.columns = static_cast<int>(std::ceil(options.domain_width / cell_size));
   if (g.columns % 2 == 0) ++g.columns;  // odd, so that the centre line is a column
-  for (int j = 0; j < g.columns; ++j) g.l.push_back(half - options.domain_width * j / (g.columns - 1));
   const auto add_section = [&](MapPoint l_point, MapPoint r_point) {
     for (int j = 0; j < g.columns; ++j) {
       const double t = static_cast<double>(j) / (g.columns - 1);

@@ -27,7 +27,6 @@ struct AimecOptions {
 struct PathGrid {
   int sections = 0, columns = 0;
   std::vector<double> s;     // distance along the path's centre line, per section [m]
-  std::vector<double> l;     // signed distance across it, per column (positive to the left) [m]
   std::vector<double> x, y;  // map coordinates of each point
   std::vector<double> area;  // true (inclined) area of each point's cell [m²]
   std::vector<double> z;     // the DEM along the centre line, per section [m]

@@ -2,7 +2,9 @@
 
 #include <cpl_error.h>
 #include <gdal.h>
+#include <cpl_conv.h>
 #include <ogr_api.h>
+#include <ogr_spatialref.h>
 
 #include <mutex>
 
@@ -28,5 +30,13 @@ std::string GdalSession::last_error() const {
 bool GdalSession::failed() const { return CPLGetLastErrorType() >= CE_Failure; }
 
 void GdalSession::clear() { CPLErrorReset(); }
+
+std::string crs_wkt_of(const OGRSpatialReference* srs) {
+  if (!srs) return "";
+  char* wkt = nullptr;
+  std::string out = srs->exportToWkt(&wkt) == OGRERR_NONE && wkt ? wkt : "";
+  CPLFree(wkt);
+  return out;
+}
 
 }  // namespace granfv

@@ -3,7 +3,12 @@
 #pragma once
 #include <string>
 
+class OGRSpatialReference;
+
 namespace granfv {
+
+// A CRS as WKT; "" for none (or one GDAL cannot write out).
+std::string crs_wkt_of(const OGRSpatialReference* srs);
 
 class GdalSession {
  public:

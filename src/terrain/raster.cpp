@@ -1,6 +1,5 @@
 #include "terrain/raster.hpp"
 
-#include <cpl_conv.h>
 #include <cpl_error.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
@@ -64,11 +63,7 @@ Raster read_raster(const std::string& path, const std::string& what) {
   r.grid.north = t[3];
   r.grid.cell_x = t[1];
   r.grid.cell_y = -t[5];
-  if (const OGRSpatialReference* srs = ds->GetSpatialRef()) {
-    char* wkt = nullptr;
-    if (srs->exportToWkt(&wkt) == OGRERR_NONE && wkt) r.grid.crs_wkt = wkt;
-    CPLFree(wkt);
-  }
+  r.grid.crs_wkt = crs_wkt_of(ds->GetSpatialRef());
   GDALRasterBand* band = ds->GetRasterBand(1);
   r.values.resize(r.grid.cells());
   if (band->RasterIO(GF_Read, 0, 0, r.grid.columns, r.grid.rows, r.values.data(), r.grid.columns, r.grid.rows,

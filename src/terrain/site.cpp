@@ -149,10 +149,9 @@ std::vector<Structure> read_structures(const std::string& path, Site& site, std:
     if (!(st.crest_width >= 0.0 && st.crest_width < 1e4)) throw InputError(path, where, "a crest width below 0 m or absurdly wide");
     // the footprint: how far the flanks reach before they meet the ground, walked out along
     // each segment's normals from its ends and middle (a falling ground takes them farther)
-    double tallest = 0.0;
     for (std::size_t k = 0; k < st.line.size(); ++k)
-      tallest = std::max(tallest, st.crest[k] - site.dem.bilinear(st.line[k].x, st.line[k].y));
-    const double step = std::max(0.05, 0.1 * std::min(site.dem.grid.cell_x, tallest / st.tan_slope + 0.5 * st.crest_width));
+      st.height = std::max(st.height, st.crest[k] - site.dem.bilinear(st.line[k].x, st.line[k].y));
+    const double step = std::max(0.05, 0.1 * std::min(site.dem.grid.cell_x, st.height / st.tan_slope + 0.5 * st.crest_width));
     st.footprint = 0.5 * st.crest_width;
     for (std::size_t k = 0; k + 1 < st.line.size(); ++k) {
       const MapPoint a = st.line[k], b = st.line[k + 1];
@@ -295,7 +294,7 @@ Site read_site(const SiteSpec& spec) {
 
 double estimated_triangles(const Site& site, const SiteSpec& spec) {
   const double equilateral = std::sqrt(3.0) / 4.0;
-  const double fine = spec.release_size > 0 ? spec.release_size : spec.size;
+  const double fine = spec.fine_size();
   double release_area = 0.0;
   for (const auto& r : site.releases) release_area += std::abs(ring_area(r.parts[0]));
   release_area = std::min(release_area, site.domain_area);
@@ -310,7 +309,7 @@ RawMesh mesh_site(const Site& site, const SiteSpec& spec, const std::string& msh
     throw InputError(source, "", "the sizes ask for about " + std::to_string(static_cast<long long>(estimate)) +
                                      " triangles, more than the limit of " + std::to_string(mesh_limits().max_triangles) +
                                      " (--max-triangles): a larger size, or a smaller domain");
-  const double fine = spec.release_size > 0 ? spec.release_size : spec.size;
+  const double fine = spec.fine_size();
   const double transition = 3.0 * spec.size;
   // the size grows linearly from `fine` on the releases to `size` at `transition` from them
   const auto size = [&](double x, double y) {

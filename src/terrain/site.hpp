@@ -23,6 +23,8 @@ struct SiteSpec {
   double size = 0.0;             // triangle size away from the releases and structures [m]
   double release_size = 0.0;     // on the releases and structures, growing to `size` over 3 * size around them (0: size)
   std::string key_prefix = "--";  // how messages name the settings: "--" for options, "[terrain] " in a scene
+
+  double fine_size() const { return release_size > 0.0 ? release_size : size; }  // on releases and structures
 };
 
 // A dam, wall or deflector raised into the bed: a ridge along a line, its crest at crest[i] above
@@ -34,6 +36,7 @@ struct Structure {
   std::vector<double> crest;       // [m] elevation of the crest at each vertex
   double tan_slope = 0.0;          // tangent of the flanks' angle
   double crest_width = 0.0;        // [m]
+  double height = 0.0;             // [m] the crest's greatest height above the DEM at a vertex
   double footprint = 0.0;          // [m] the farthest the ridge reaches from its line
   double elevation(double x, double y) const;  // the ridge's surface at (x, y), -inf beyond its flanks
 };

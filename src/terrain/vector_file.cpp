@@ -1,6 +1,5 @@
 #include "terrain/vector_file.hpp"
 
-#include <cpl_conv.h>
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
@@ -109,11 +108,7 @@ ShapeFile read_shapes(const std::string& path, ShapeKind kind, const std::string
   OGRLayer* layer = ds->GetLayer(0);
   ShapeFile file;
   file.path = path;
-  if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
-    char* wkt = nullptr;
-    if (srs->exportToWkt(&wkt) == OGRERR_NONE && wkt) file.crs_wkt = wkt;
-    CPLFree(wkt);
-  }
+  file.crs_wkt = crs_wkt_of(layer->GetSpatialRef());
   OGRFeatureDefn* defn = layer->GetLayerDefn();
   for (int i = 0; i < defn->GetFieldCount(); ++i) file.fields.push_back(defn->GetFieldDefn(i)->GetNameRef());
   layer->ResetReading();
