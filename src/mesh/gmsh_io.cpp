@@ -170,6 +170,13 @@ RawMesh read_msh(const std::string& path) {
 
 void show_gmsh_errors(bool on) { gmsh_terminal = on; }
 
+// A mesh over --max-triangles is an input error naming its source.
+static void require_within_triangle_limit(const RawMesh& raw, const std::string& source) {
+  if (raw.triangles.size() > mesh_limits().max_triangles)
+    throw InputError(source, "", "the mesh has " + std::to_string(raw.triangles.size()) + " triangles, more than the limit of " +
+                                     std::to_string(mesh_limits().max_triangles) + " (--max-triangles)");
+}
+
 // Refuses, before the surfaces are meshed, a .geo whose sizes ask for far more triangles than
 // --max-triangles allows: at least the bounding box's area over an equilateral triangle of the
 // curves' coarsest edge (an under-estimate for a domain that fills its box; refused above 4
@@ -222,9 +229,7 @@ RawMesh mesh_geo_in_process(const std::string& geo_path, const GeoParameters& pa
     throw InputError(geo_path, "", "gmsh failed to mesh it: " + gmsh_error());
   }
   RawMesh raw = extract(geo_path);
-  if (raw.triangles.size() > mesh_limits().max_triangles)
-    throw InputError(geo_path, "", "the mesh has " + std::to_string(raw.triangles.size()) + " triangles, more than the limit of " +
-                                       std::to_string(mesh_limits().max_triangles) + " (--max-triangles)");
+  require_within_triangle_limit(raw, geo_path);
   if (!msh_tmp.empty()) {
     try {
       gmsh::option::setNumber("Mesh.MshFileVersion", msh_version);
@@ -353,19 +358,15 @@ RawMesh mesh_outline(const std::vector<std::array<double, 2>>& outline, const st
       gmsh::model::mesh::setNode(tags[i], {x, y, z}, {});
     }
     raw = extract(source);
-    if (raw.triangles.size() > mesh_limits().max_triangles)
-      throw InputError(source, "", "the mesh has " + std::to_string(raw.triangles.size()) +
-                                       " triangles, more than the limit of " + std::to_string(mesh_limits().max_triangles) +
-                                       " (--max-triangles)");
+    require_within_triangle_limit(raw, source);
     if (!msh_out.empty()) {
       // gmsh takes the format from the extension: the temporary keeps .msh
-      const auto out = std::filesystem::path(msh_out);
-      const std::string tmp = (out.parent_path() / ("." + out.stem().string() + ".part.msh")).string();
+      const std::string tmp = msh_out + ".part.msh";
       gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
       gmsh::write(tmp);
       commit_file(tmp, msh_out);
     }
-  } catch (const std::string& e) {  // gmsh's own
+  } catch (const std::string&) {  // gmsh's own
     throw InputError(source, "", "gmsh failed to mesh the domain: " + gmsh_error());
   }
   return raw;
