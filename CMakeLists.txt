@@ -13,6 +13,13 @@ add_compile_options(-fno-math-errno)
 # the vector types (common/batch.hpp) pass between functions built with the same flags: GCC's note
 # that their calling convention depends on the instruction set (without -march=native) is moot
 add_compile_options(-Wno-psabi)
+# No multiply-add is fused unless the source says so: GCC's default for gnu++20
+# (-ffp-contract=fast) fuses a * b + c where the instruction set has FMA and the surrounding code
+# lets it, so a result's last bits would depend on the vector width (AVX-512 or AVX2 batches), on
+# the instruction set (x86-64-v2 has no FMA) and on where a line sits in a function. Without it
+# every build gives one set of bits, and a refactor that gives other bits changed the arithmetic
+# (tools/same_bits; docs/performance.md, "The same bits on every CPU")
+add_compile_options(-ffp-contract=off)
 
 option(GRANFV_OPENMP "Build with OpenMP" ON)
 option(GRANFV_MPI "Build with MPI: distributed runs under mpirun (docs/distributed.md)" ON)
@@ -87,10 +94,6 @@ add_library(granfv_core
 target_include_directories(granfv_core PUBLIC src)
 # the sweep makes its chart with the source tree's tools/sweep_chart.py
 set_source_files_properties(src/app/sweep.cpp PROPERTIES COMPILE_DEFINITIONS GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# The fluxes' kernel runs on a Batch as wide as the instruction set's vectors (8 doubles with
-# AVX-512, 4 with AVX2), and GCC fuses multiply-adds by lane width differently: without the fusing
-# there the results are one set of bits on every x86-64 with FMA (docs/performance.md)
-set_source_files_properties(src/solver/fluxes.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_options(granfv_core PRIVATE -Wall -Wextra)
 if(GRANFV_NATIVE)
   target_compile_options(granfv_core PUBLIC -march=native)

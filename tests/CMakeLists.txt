@@ -41,11 +41,11 @@ set_tests_properties(full_disk PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 # Every shipped scene, shortened, against stored norms (tests/regression/regression.py states the policy)
 add_test(NAME regression COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression.py $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
 set_tests_properties(regression PROPERTIES LABELS regression)
-# The x86-64-v3 build (AVX2) against this one (AVX-512 where the CPU has it): every shipped
-# scene's checkpoint byte for byte
+# The x86-64-v2 build (no FMA, no AVX) against this one (native): every shipped scene's
+# checkpoint byte for byte
 add_test(NAME same_bits_across_isas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isa/same_bits_across_isas.sh ${CMAKE_SOURCE_DIR}
          ${CMAKE_BINARY_DIR} $<TARGET_FILE:granfv>)
-set_tests_properties(same_bits_across_isas PROPERTIES LABELS regression SKIP_RETURN_CODE 77 TIMEOUT 1500)
+set_tests_properties(same_bits_across_isas PROPERTIES LABELS regression TIMEOUT 1500)
 
 # Fuzz targets (clang's libFuzzer): cmake -DCMAKE_CXX_COMPILER=clang++ -DGRANFV_FUZZ=ON; run by tools/fuzz
 if(GRANFV_FUZZ)

@@ -30,7 +30,14 @@ const ChuteProfile incline({ChuteSegment{0.6, 40 * deg, 40 * deg}, ChuteSegment{
 TEST(MixtureLimits, WithoutFluidItReproducesTheDryModel) {
   // rho_f~ = 0, k1 = 0, k_fb = 0, phi = 1: the mixture is the dry model times rho_s~; with the
   // rest-preserving flux and without it (without, a subnormal film's 1/m overflowed and the
-  // drag's 0 * inf stopped the mixture at step 6 with NaN momenta)
+  // drag's 0 * inf stopped the mixture at step 6 with NaN momenta).
+  // Without the rest-preserving flux the two agree to round-off, step by step. With it, the
+  // result is not continuous in the data: the flux switches where both sides are exactly at rest,
+  // and the cap's rear rim starts held by friction (its surface slope outweighs the chute's), so a
+  // rim cell a round-off apart moves or stays and lets a film into its dry neighbour or not (the
+  // dry model alone, its release 1e-14 higher, differs by 2.6e-4 of the depth after 50 steps).
+  // There the mixture must be as close to the dry model as the dry model is to itself so
+  // perturbed, within a factor 10.
   for (const bool rest_preserving : {true, false}) {
     const Mesh mesh = test::rectangle(0, 1.9, -0.3, 0.3, 0.03);
     DryModel::Parameters dp;
@@ -40,6 +47,7 @@ TEST(MixtureLimits, WithoutFluidItReproducesTheDryModel) {
     SchemeOptions options;
     options.rest_preserving = rest_preserving;
     Solver<DryModel> dry(mesh, incline, DryModel(dp), options, walls(mesh));
+    Solver<DryModel> perturbed(mesh, incline, DryModel(dp), options, walls(mesh));
     Solver<MixtureModel> mix(mesh, incline, MixtureModel(mp), options, walls(mesh));
     InitialCondition ic;
     ic.kind = "spherical_cap";
@@ -47,18 +55,27 @@ TEST(MixtureLimits, WithoutFluidItReproducesTheDryModel) {
     ic.solid_fraction = 1.0;
     set_initial_state(dry, ic);
     set_initial_state(mix, ic);
+    ic.offset *= 1.0 + 1e-14;
+    set_initial_state(perturbed, ic);
     for (int k = 0; k < 300; ++k) {
       const double dt = dry.step(1.0);
       const double dt2 = mix.step(dt);
-      ASSERT_NEAR(dt2, dt, 1e-12 * dt) << "step " << k << ", rest_preserving " << rest_preserving;
+      perturbed.step(dt);
+      if (!rest_preserving) ASSERT_NEAR(dt2, dt, 1e-12 * dt) << "step " << k;
     }
-    double diff = 0, hmax = 0;
+    double diff = 0, conditioning = 0, hmax = 0;
     for (int c = 0; c < mesh.n_cells; ++c) {
       diff = std::max(diff, std::abs(mix.depth(c) - dry.depth(c)));
+      conditioning = std::max(conditioning, std::abs(perturbed.depth(c) - dry.depth(c)));
       hmax = std::max(hmax, dry.depth(c));
     }
     EXPECT_GT(dry.time, 0.3);
-    EXPECT_LT(diff, 1e-10 * hmax) << "rest_preserving " << rest_preserving;
+    if (rest_preserving) {
+      EXPECT_GT(conditioning, 1e-6 * hmax) << "the rest-preserving run is continuous in its data here: assert round-off";
+      EXPECT_LT(diff, 10 * conditioning);
+    } else {
+      EXPECT_LT(diff, 1e-10 * hmax);
+    }
   }
 }
 
