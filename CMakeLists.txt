@@ -60,6 +60,7 @@ add_library(granfv_core
   src/solver/active_set.cpp
   src/scheme/boundaries.cpp
   src/solver/solver.cpp
+  src/solver/geometry.cpp
   src/solver/reconstruct.cpp
   src/solver/fluxes.cpp
   src/solver/update.cpp

@@ -36,7 +36,7 @@ void Solver<Model>::budget_explicit(int stage, double dt, const SspTableau& rk) 
       for (int v = 0; v < NC; ++v) expected[v] = U_[static_cast<std::size_t>(v) * n + c];
       continue;
     }
-    const CellFaces& faces = faces_[c];
+    const CellFaces& faces = geo_.faces[c];
     double U[NC], Ue[NC], S[NC], divergence[NC] = {};
     load<NC>(U_.data(), c, n, U);
     for (int i = 0; i < 3; ++i) {  // the update's applied flux (explicit_stage)
@@ -62,7 +62,7 @@ void Solver<Model>::budget_rest(int stage, const SspTableau& rk) {
   for (std::size_t k = 0; k < budget_cells_.size(); ++k) {
     const int c = budget_cells_[k];
     for (int v = 0; v < NC; ++v)
-      budget_[k].rest[v] += w * (U_[static_cast<std::size_t>(v) * n + c] - budget_expected_[k * NC + v]) * faces_[c].area;
+      budget_[k].rest[v] += w * (U_[static_cast<std::size_t>(v) * n + c] - budget_expected_[k * NC + v]) * geo_.faces[c].area;
   }
 }
 

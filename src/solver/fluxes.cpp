@@ -25,7 +25,7 @@ using namespace solver_detail;
 template <FlowModel Model>
 double Solver<Model>::compute_fluxes(const int* edges, int count) {
   if (viscosity_ > 0.0) compute_velocity_gradients();  // the active cells': both of an active edge's
-  return ngp_ == 1 ? compute_fluxes_at<1>(edges, count) : compute_fluxes_at<2>(edges, count);
+  return geo_.gauss_points == 1 ? compute_fluxes_at<1>(edges, count) : compute_fluxes_at<2>(edges, count);
 }
 
 template <FlowModel Model>
@@ -46,7 +46,7 @@ double Solver<Model>::compute_fluxes_at(const int* edges, int count) {
     Batch nx = {}, ny = {}, radius = {};
     for (int l = 0; l < count; ++l) {
       const int e = edges[first + l];
-      nx[l] = mesh_.edge_nx[e], ny[l] = mesh_.edge_ny[e], radius[l] = edge_cfl_radius_[e];
+      nx[l] = mesh_.edge_nx[e], ny[l] = mesh_.edge_ny[e], radius[l] = geo_.edge_cfl_radius[e];
     }
     Batch H[NC] = {}, speed = {};
     for (int g = 0; g < NGP; ++g) {
@@ -61,14 +61,14 @@ double Solver<Model>::compute_fluxes_at(const int* edges, int count) {
           right = G;
         }
         for (int v = 0; v < NP; ++v) PL[v][l] = left[v], PR[v][l] = right[v];
-        cos_zeta[l] = gp_cos_[e * NGP + g];
+        cos_zeta[l] = geo_.gp_cos[e * NGP + g];
       }
       Batch Hg[NC];
       speed = lanes::max(speed, central_upwind_flux(model_, PL, PR, nx, ny, cos_zeta, rest_preserving, Hg));
       if constexpr (NGP == 1) {
         for (int v = 0; v < NC; ++v) H[v] = Hg[v];
       } else {
-        for (int v = 0; v < NC; ++v) H[v] += gauss_w_[g] * Hg[v];
+        for (int v = 0; v < NC; ++v) H[v] += geo_.gauss_w[g] * Hg[v];
       }
     }
     if constexpr (has_fraction) {
@@ -154,7 +154,7 @@ void Solver<Model>::compute_velocity_gradients() {
     double dx[3] = {}, dy[3] = {}, du[3] = {}, dv[3] = {};
     int wet = 0;
     for (int m = 0; m < 3; ++m) {
-      const int nb = faces_[c].nb[m];
+      const int nb = geo_.faces[c].nb[m];
       if (nb < 0) continue;
       const double* other = &cell_[static_cast<std::size_t>(nb) * NS];
       if (!(other[0] >= options_.dry_depth)) continue;
@@ -217,7 +217,7 @@ void Solver<Model>::compute_drain_factors(const double* U, double dt) {
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = active_.cells()[k];
-    const CellFaces& faces = faces_[c];
+    const CellFaces& faces = geo_.faces[c];
     // the outgoing parts, selected lane by lane: the signs vary from edge to edge, so a branch
     // per edge is mispredicted half the time
     Lanes part = {0.0, 0.0, 0.0, 0.0};
@@ -272,7 +272,7 @@ void Solver<Model>::compute_fraction_limits(const double* U, double dt) {
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = active_.cells()[k];
-    limit_fraction(c, faces_[c], 1.0, U[c] * faces_[c].area, dt);
+    limit_fraction(c, geo_.faces[c], 1.0, U[c] * geo_.faces[c].area, dt);
   }
 }
 

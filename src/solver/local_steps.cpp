@@ -61,7 +61,7 @@ void Solver<Model>::assign_levels(double finest) {
     const int c = cells[k];
     double bound = INFINITY;
     for (int i = 0; i < 3; ++i)
-      if (const int e = faces_[c].edge[i]; active_.edge_in(e)) bound = std::min(bound, edge_dt_[e]);
+      if (const int e = geo_.faces[c].edge[i]; active_.edge_in(e)) bound = std::min(bound, edge_dt_[e]);
     int m = 0;
     while (m + 1 < levels && level_step_[m + 1] <= bound) ++m;
     cell_level_[c] = static_cast<unsigned char>(m);
@@ -82,7 +82,7 @@ void Solver<Model>::assign_levels(double finest) {
       int m = cell_level_[c];
       if (mass[c] > 0.0)
         for (int i = 0; i < 3; ++i)
-          if (const int nb = faces_[c].nb[i]; nb >= 0 && active_.cell_in(nb)) m = std::min(m, cell_level_[nb] + above);
+          if (const int nb = geo_.faces[c].nb[i]; nb >= 0 && active_.cell_in(nb)) m = std::min(m, cell_level_[nb] + above);
       level_scratch_[c] = static_cast<unsigned char>(m);
     }
 #pragma omp parallel for schedule(static)
@@ -104,7 +104,7 @@ void Solver<Model>::assign_levels(double finest) {
     const int c = cells[k];
     int touch = cell_level_[c], coarsest = 0;
     for (int i = 0; i < 3; ++i)
-      if (const int e = faces_[c].edge[i]; active_.edge_in(e)) {
+      if (const int e = geo_.faces[c].edge[i]; active_.edge_in(e)) {
         touch = std::min(touch, static_cast<int>(edge_level_[e]));
         coarsest = std::max(coarsest, static_cast<int>(edge_level_[e]));
       }
@@ -134,9 +134,9 @@ double Solver<Model>::applied_share(int c, int i, int stage, int due_level) cons
   // but where c is the donor of a lumped flux: the edge's whole step when it is computed, none
   // after
   if (!mixed_[c]) return 1.0;  // every edge at the cell's level
-  const int e = faces_[c].edge[i];
+  const int e = geo_.faces[c].edge[i];
   const std::size_t at = static_cast<std::size_t>(e) * 2 + stage;
-  if (!edge_lumped_[at] || !(faces_[c].signed_len[i] * edge_applied_[at * NC] > 0.0)) return 1.0;
+  if (!edge_lumped_[at] || !(geo_.faces[c].signed_len[i] * edge_applied_[at * NC] > 0.0)) return 1.0;
   return edge_level_[e] <= due_level ? static_cast<double>(1 << (edge_level_[e] - cell_level_[c])) : 0.0;
 }
 
@@ -152,7 +152,7 @@ bool Solver<Model>::drain_local(int substep, int stage, const int* cells, int co
 #pragma omp parallel for schedule(static) reduction(|| : short_of_content)
   for (int k = 0; k < count; ++k) {
     const int c = cells[k];
-    const CellFaces& faces = faces_[c];
+    const CellFaces& faces = geo_.faces[c];
     const double content = U_[c] * faces.area;
     if (!mixed_[c]) {  // every edge at the cell's level: compute_drain_factors with its step
       Lanes part = {0.0, 0.0, 0.0, 0.0};
@@ -217,7 +217,7 @@ void Solver<Model>::update_local(int stage, const int* cells, int count, int due
 #pragma omp parallel for schedule(static) reduction(|| : bad)
     for (int k = 0; k < count; ++k) {
       const int c = cells[k];
-      const CellFaces& faces = faces_[c];
+      const CellFaces& faces = geo_.faces[c];
       const double dt = level_step_[cell_level_[c]];
       double acc[NC] = {};
       for (int i = 0; i < 3; ++i) {
@@ -229,7 +229,7 @@ void Solver<Model>::update_local(int stage, const int* cells, int count, int due
       }
       double Uc[NC], Us[NC];
       const double h = stage_output(c, acc, U_.data(), Usub_.data(), a0, dt, Uc, Us);
-      model_.implicit_step(Uc, Us, slope_[c].cos_zeta, slope_[c].kappa, (1.0 - a0) * dt);
+      model_.implicit_step(Uc, Us, geo_.slope[c].cos_zeta, geo_.slope[c].kappa, (1.0 - a0) * dt);
       if (speed_limited(h)) limit_thin_speed(c, Uc);
       if (!store_state(c, Uc, U_.data())) bad = true;
       cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);
@@ -259,7 +259,7 @@ void Solver<Model>::budget_local(int stage, int due_level) {
       for (int v = 0; v < NC; ++v) expected[v] = U_[static_cast<std::size_t>(v) * n + c];
       continue;
     }
-    const CellFaces& faces = faces_[c];
+    const CellFaces& faces = geo_.faces[c];
     const double dt = level_step_[cell_level_[c]];
     double U[NC], Ue[NC], S[NC], acc[NC] = {};
     load<NC>(U_.data(), c, n, U);
@@ -342,10 +342,10 @@ double Solver<Model>::local_step(double dt_max) {
       if (!drained) return retake();
       PhaseClock clock(times.seconds[3]);
       apply_local(stage, edges, ne);
-      for (int e : boundary_edges_) {  // stage_outflow: what the due cells pay out at this stage
+      for (int e : geo_.boundary_edges) {  // stage_outflow: what the due cells pay out at this stage
         const int c = mesh_.edge_cells[e][0];
         if (!active_.edge_in(e) || cell_level_[c] > due) continue;
-        const int i = faces_[c].edge[0] == e ? 0 : faces_[c].edge[1] == e ? 1 : 2;
+        const int i = geo_.faces[c].edge[0] == e ? 0 : geo_.faces[c].edge[1] == e ? 1 : 2;
         outflow = std::fma(0.5 * level_step_[cell_level_[c]] * applied_share(c, i, stage, due) * mesh_.edge_length[e],
                            edge_applied_[(static_cast<std::size_t>(e) * 2 + stage) * NC], outflow);
       }

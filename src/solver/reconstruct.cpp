@@ -26,21 +26,21 @@ template <FlowModel Model>
 void Solver<Model>::reconstruct(const int* cells, int count) {
   // one kernel per combination of the options it branches on, chosen once per call
   if (options_.order < 2) {
-    if (ngp_ == 1) reconstruct_cells<1, false, Limiter::none>(cells, count);
+    if (geo_.gauss_points == 1) reconstruct_cells<1, false, Limiter::none>(cells, count);
     else reconstruct_cells<2, false, Limiter::none>(cells, count);
     return;
   }
   switch (options_.limiter) {
     case Limiter::minmod:
-      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::minmod>(cells, count);
+      if (geo_.gauss_points == 1) reconstruct_cells<1, true, Limiter::minmod>(cells, count);
       else reconstruct_cells<2, true, Limiter::minmod>(cells, count);
       break;
     case Limiter::barth_jespersen:
-      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::barth_jespersen>(cells, count);
+      if (geo_.gauss_points == 1) reconstruct_cells<1, true, Limiter::barth_jespersen>(cells, count);
       else reconstruct_cells<2, true, Limiter::barth_jespersen>(cells, count);
       break;
     case Limiter::none:
-      if (ngp_ == 1) reconstruct_cells<1, true, Limiter::none>(cells, count);
+      if (geo_.gauss_points == 1) reconstruct_cells<1, true, Limiter::none>(cells, count);
       else reconstruct_cells<2, true, Limiter::none>(cells, count);
       break;
   }
@@ -67,28 +67,28 @@ void Solver<Model>::reconstruct_cells(const int* cells, int count) {
     if constexpr (LIMITER == Limiter::minmod) {
       for (int v = 0; v < 4; ++v) {
         const double df[3] = {d[0][v], d[1][v], d[2][v]};
-        minmod_gradient(planes_[c], df, gx[v], gy[v]);
+        minmod_gradient(geo_.planes[c], df, gx[v], gy[v]);
       }
     } else {
-      least_squares_gradients(least_squares_[c], d, gx, gy);
+      least_squares_gradients(geo_.least_squares[c], d, gx, gy);
     }
     if constexpr (LIMITER != Limiter::none) clip_gradients<NPTS>(d, px, py, gx, gy);
   };
   const int na = count;
-  const double gt[2] = {gauss_t_[0], gauss_t_[1]}, gauss_weight[2] = {gauss_w_[0], gauss_w_[1]};
+  const double gt[2] = {geo_.gauss_t[0], geo_.gauss_t[1]}, gauss_weight[2] = {geo_.gauss_w[0], geo_.gauss_w[1]};
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < na; ++k) {
     const int c = cells[k];
     if constexpr (SECOND) {
       // the neighbours' primitives are the loads this loop waits for: ask for a later cell's early
       if (k + prefetch_distance < na) {
-        const CellFaces& later = faces_[cells[k + prefetch_distance]];
+        const CellFaces& later = geo_.faces[cells[k + prefetch_distance]];
         for (int m = 0; m < 3; ++m)
           if (later.nb[m] >= 0) __builtin_prefetch(&cell_[static_cast<std::size_t>(later.nb[m]) * NS]);
       }
     }
-    const CellGeometry& geo = geometry_[c];
-    const CellFaces& faces = faces_[c];
+    const CellGeometry& geo = geo_.cells[c];
+    const CellFaces& faces = geo_.faces[c];
     const double* self = &cell_[static_cast<std::size_t>(c) * NS];
     double P[NP];
     for (int v = 0; v < NP; ++v) P[v] = self[v];
@@ -111,7 +111,7 @@ void Solver<Model>::reconstruct_cells(const int* cells, int count) {
     const Lanes mine = load_lanes(self + first_lane);
     double gwx = 0.0, gwy = 0.0;  // reconstructed surface gradient, for the bed source
     const bool wet = h > 0.0;
-    const bool partial = h < bed_[c].partial_below;
+    const bool partial = h < geo_.bed[c].partial_below;
     // a partially flooded cell's surface: level + tilt . offset (flat: tilt 0, level w*)
     double level = wstar, tilt_x = 0.0, tilt_y = 0.0;
     // the surface w is reconstructed (order 1: constant, w = w*), so the depth at the edge points
@@ -141,8 +141,8 @@ void Solver<Model>::reconstruct_cells(const int* cells, int count) {
             at_rest = at_rest && (!wet_nb[m] || (G[1] == 0.0 && G[2] == 0.0));
             d[m] = Lanes{};
             d[m][surface] = G[0] - h;
-            // a terrain continues past an outflow boundary on the cell's slope (set_up_terrain)
-            if (!outflow_rise_.empty()) d[m][surface] += outflow_rise_[3 * static_cast<std::size_t>(c) + m];
+            // a terrain continues past an outflow boundary on the cell's slope (solver/geometry.cpp)
+            if (!geo_.outflow_rise.empty()) d[m][surface] += geo_.outflow_rise[3 * static_cast<std::size_t>(c) + m];
             for (int v = 1; v < NP; ++v) d[m][v - first_lane] = G[v] - P[v];
           }
         }
@@ -155,7 +155,7 @@ void Solver<Model>::reconstruct_cells(const int* cells, int count) {
           // back and shorelines lagged: Thacker's relative L1 was 4x larger at 0.025 m.
           if (!at_rest) {
             const double dw[3] = {d[0][surface], d[1][surface], d[2][surface]};
-            if (!gradient_from_some(planes_[c], dw, wet_nb, g0x, g0y)) {  // three wet neighbours
+            if (!gradient_from_some(geo_.planes[c], dw, wet_nb, g0x, g0y)) {  // three wet neighbours
               limited_gradients(c, d, px, py, grad_x, grad_y);
               g0x = grad_x[surface], g0y = grad_y[surface];
               grad_x = grad_y = Lanes{};

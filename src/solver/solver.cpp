@@ -28,61 +28,38 @@ double PhaseTimes::total() const {
 }
 
 
-template <FlowModel Model>
-Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& model, const SchemeOptions& options,
-                      std::vector<BoundaryCondition> conditions)
-    : Solver(mesh, chute, model, options, std::move(conditions), ChuteGeometry{}) {
-  if (mesh_.plan_view) set_up_terrain();  // the bed's slope in place of the chute's (solver/terrain.cpp)
+namespace {
+
+// The solver's inputs, checked before anything is built from them.
+const std::vector<BoundaryCondition>& checked(const Mesh& mesh, const SchemeOptions& options,
+                                              const std::vector<BoundaryCondition>& conditions) {
+  if (conditions.size() != mesh.boundary_names.size())
+    throw std::invalid_argument("Solver: one boundary condition per mesh boundary name expected");
+  if (options.time_levels < 1 || options.time_levels > SchemeOptions::max_time_levels)
+    throw std::invalid_argument("Solver: time_levels must be 1 to " + std::to_string(SchemeOptions::max_time_levels));
+  if (options.time_levels > 1 && options.time_integrator != TimeIntegrator::ssp_rk2)
+    throw std::invalid_argument("Solver: local time steps need the ssp_rk2 integrator");
+  if (options.time_levels > 1 && mesh.plan_view)
+    throw std::invalid_argument("Solver: local time steps do not run on a plan-view terrain");
+  return conditions;
 }
+
+}  // namespace
 
 template <FlowModel Model>
 Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& model, const SchemeOptions& options,
-                      std::vector<BoundaryCondition> conditions, ChuteGeometry)
-    : mesh_(mesh), chute_(chute), model_(model), options_(options), conditions_(std::move(conditions)),
+                      std::vector<BoundaryCondition> conditions)
+    : mesh_(mesh), chute_(chute), model_(model), options_(options),
+      conditions_(checked(mesh, options, conditions)),
       // (local time steps: a macro step too changes cells within the stages' rings of a seed,
       // solver/local_steps.cpp)
-      active_(mesh, tableau_of(options.time_integrator).stages, source_cells(mesh, conditions_)) {
-  if (conditions_.size() != mesh_.boundary_names.size())
-    throw std::invalid_argument("Solver: one boundary condition per mesh boundary name expected");
+      active_(mesh, tableau_of(options.time_integrator).stages, source_cells(mesh, conditions_)),
+      geo_(mesh, chute_, options, NQ, conditions_) {
+  if (mesh_.plan_view && !Model::runs_on_terrain)
+    throw std::invalid_argument(std::string("Solver: the ") + Model::name + " model does not run on a plan-view terrain");
   for (const auto& bc : conditions_) prescribes_fraction_.push_back(boundary_kinds()[static_cast<int>(bc.kind)].prescribes_fraction);
-  if (options_.time_levels < 1 || options_.time_levels > SchemeOptions::max_time_levels)
-    throw std::invalid_argument("Solver: time_levels must be 1 to " + std::to_string(SchemeOptions::max_time_levels));
-  if (options_.time_levels > 1 && options_.time_integrator != TimeIntegrator::ssp_rk2)
-    throw std::invalid_argument("Solver: local time steps need the ssp_rk2 integrator");
-  ngp_ = options_.edge_gauss_points;
-  if (ngp_ == 1) {
-    gauss_t_ = {0.5, 0.0}, gauss_w_ = {1.0, 0.0};
-  } else if (ngp_ == 2) {
-    const double d = 0.5 / std::sqrt(3.0);
-    gauss_t_ = {0.5 - d, 0.5 + d}, gauss_w_ = {0.5, 0.5};
-  } else {
-    throw std::invalid_argument("Solver: edge_gauss_points must be 1 or 2");
-  }
   eps4_ = std::pow(options_.desingularisation_depth, 4);
   const int n = mesh_.n_cells;
-  slope_.resize(n);
-  sorted_bed_.resize(n);
-  for (int c = 0; c < n; ++c) {
-    slope_[c] = chute_.local(mesh_.centroid_x[c]);
-    std::array<double, 3> b;
-    for (int i = 0; i < 3; ++i) b[i] = mesh_.node_b[mesh_.cell_nodes[c][i]];
-    std::sort(b.begin(), b.end());
-    sorted_bed_[c] = b;
-  }
-  gp_cos_.resize(static_cast<std::size_t>(mesh_.n_edges) * ngp_);
-  for (int e = 0; e < mesh_.n_edges; ++e) {
-    const int a = mesh_.edge_nodes[e][0], b = mesh_.edge_nodes[e][1];
-    for (int g = 0; g < ngp_; ++g) {
-      const double x = mesh_.node_x[a] + gauss_t_[g] * (mesh_.node_x[b] - mesh_.node_x[a]);
-      gp_cos_[e * ngp_ + g] = std::cos(chute_.zeta(x));
-    }
-  }
-  edge_cfl_radius_.resize(mesh_.n_edges);
-  for (int e = 0; e < mesh_.n_edges; ++e) {
-    const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
-    const double radius = r >= 0 ? std::min(mesh_.inradius[l], mesh_.inradius[r]) : mesh_.inradius[l];
-    edge_cfl_radius_[e] = options_.cfl * radius;
-  }
   if constexpr (has_viscosity) set_up_viscosity();  // solver/fluxes.cpp
   U_.assign(static_cast<std::size_t>(NC) * n, 0.0);
   U0_ = U_;
@@ -101,72 +78,23 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   }
   cell_.assign(static_cast<std::size_t>(NS) * n, 0.0);
   next_ = cell_;
-  geometry_.resize(n);
-  bed_.resize(n);
-  faces_.resize(n);
-  planes_.resize(n);  // minmod, and the partially flooded cells' surfaces
-  if (options_.limiter != Limiter::minmod) least_squares_.resize(n);
-  for (int c = 0; c < n; ++c) {
-    CellGeometry& g = geometry_[c];
-    CellFaces& f = faces_[c];
-    const double cx = mesh_.centroid_x[c], cy = mesh_.centroid_y[c];
-    f.area = mesh_.area[c];
-    f.inv_area = 1.0 / mesh_.area[c];
-    g.cos_zeta = slope_[c].cos_zeta;
-    bed_[c].bed = mesh_.cell_bed[c];
-    bed_[c].partial_below = options_.wet_dry_reconstruction ? sorted_bed_[c][2] - mesh_.cell_bed[c] : -INFINITY;
-    for (int i = 0; i < 3; ++i) {
-      const int node = mesh_.cell_nodes[c][i];
-      g.vx[i] = mesh_.node_x[node] - cx;
-      g.vy[i] = mesh_.node_y[node] - cy;
-      g.vb[i] = mesh_.node_b[node];
-    }
-    double dx[3], dy[3];
-    for (int i = 0; i < 3; ++i) {
-      const int e = mesh_.cell_edges[c][i];
-      f.edge[i] = e;
-      g.side[i] = mesh_.edge_cells[e][0] == c ? 0 : 1;
-      const double sign = g.side[i] == 0 ? 1.0 : -1.0;
-      const double onx = sign * mesh_.edge_nx[e], ony = sign * mesh_.edge_ny[e];
-      const double len = mesh_.edge_length[e];
-      f.signed_len[i] = sign * len;
-      g.lnx[i] = len * onx * f.inv_area;
-      g.lny[i] = len * ony * f.inv_area;
-      g.slot[i] = static_cast<int>((static_cast<std::size_t>(e) * 2 + g.side[i]) * ngp_ * NQ);
-      const int nb = mesh_.cell_neighbors[c][i];
-      f.nb[i] = nb;
-      if (nb >= 0) {
-        dx[i] = mesh_.centroid_x[nb] - cx;
-        dy[i] = mesh_.centroid_y[nb] - cy;
-      } else {  // the centroid mirrored across the boundary edge
-        const int j = (i + 1) % 3;
-        const double d = 0.5 * ((g.vx[i] + g.vx[j]) * onx + (g.vy[i] + g.vy[j]) * ony);
-        dx[i] = 2 * d * onx;
-        dy[i] = 2 * d * ony;
-      }
-    }
-    planes_[c] = make_planes(dx, dy);
-    if (options_.limiter != Limiter::minmod) least_squares_[c] = make_least_squares(dx, dy);
-  }
-  pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * ngp_ * NQ, 0.0);
+  pts_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * geo_.gauss_points * NQ, 0.0);
   bed_source_.assign(2 * static_cast<std::size_t>(n), 0.0);
   flux_.assign(static_cast<std::size_t>(mesh_.n_edges) * NC, 0.0);
   drain_.assign(n + 1, 1.0);  // drain_[n]: the outside of a boundary edge, never drained
-  for (int e = 0; e < mesh_.n_edges; ++e)
-    if (mesh_.edge_cells[e][1] < 0) boundary_edges_.push_back(e);
   // per cell, the shortest step the edges of a film at rest there allow: their largest wave speed
   // is the celerity at the edge points, whose depth is below 3 dry_depth (a plane with vertex
   // depths >= 0 and mean h < dry_depth) or, partially flooded, the flat level of dry_depth above
   // the lowest vertex
   film_dt_bound_.assign(n, INFINITY);
   for (int c = 0; c < n; ++c) {
-    const auto& b = sorted_bed_[c];
+    const auto& b = geo_.sorted_bed[c];
     double P[NP] = {};
     P[0] = std::max(3.0 * options_.dry_depth, flat_level(options_.dry_depth, b[0], b[1], b[2]) - b[0]);
     for (int i = 0; i < 3; ++i) {
-      const int e = faces_[c].edge[i];
-      for (int g = 0; g < ngp_; ++g)
-        film_dt_bound_[c] = std::min(film_dt_bound_[c], edge_cfl_radius_[e] / model_.celerity(P, gp_cos_[e * ngp_ + g]));
+      const int e = geo_.faces[c].edge[i];
+      for (int g = 0; g < geo_.gauss_points; ++g)
+        film_dt_bound_[c] = std::min(film_dt_bound_[c], geo_.edge_cfl_radius[e] / model_.celerity(P, geo_.gp_cos[e * geo_.gauss_points + g]));
     }
   }
 }
@@ -249,7 +177,7 @@ int Solver<Model>::stages() const {
 template <FlowModel Model>
 double Solver<Model>::stage_outflow(double dt) const {
   double out = 0.0;
-  for (int e : boundary_edges_) {
+  for (int e : geo_.boundary_edges) {
     if (!active_.edge_in(e)) continue;  // not computed this stage: no material beside it
     const double H = flux_[static_cast<std::size_t>(e) * NC];
     const double f = options_.draining && H > 0.0 ? drain_[mesh_.edge_cells[e][0]] : 1.0;
@@ -359,7 +287,7 @@ double Solver<Model>::stage_fluxes() {
   PhaseClock clock(times.seconds[2]);
   const double dt = compute_fluxes(active_.edges().data(), static_cast<int>(active_.edges().size()));
   if constexpr (Model::runs_on_terrain)  // the pressure in the bed's plane (solver/terrain.cpp)
-    if (!terrain_.empty()) add_terrain_pressure(active_.edges().data(), static_cast<int>(active_.edges().size()));
+    if (!geo_.terrain.empty()) add_terrain_pressure(active_.edges().data(), static_cast<int>(active_.edges().size()));
   if (!gate_edges_.empty()) apply_gate();
   return dt;
 }
@@ -394,8 +322,8 @@ void Solver<Model>::apply_gate() {
       const double sign = side == 0 ? 1.0 : -1.0;  // the cell's outward normal
       const double nx = sign * mesh_.edge_nx[e], ny = sign * mesh_.edge_ny[e];
       double wall[NC] = {};
-      for (int g = 0; g < ngp_; ++g) {
-        const double* P = &pts_[((static_cast<std::size_t>(e) * 2 + side) * ngp_ + g) * NQ];
+      for (int g = 0; g < geo_.gauss_points; ++g) {
+        const double* P = &pts_[((static_cast<std::size_t>(e) * 2 + side) * geo_.gauss_points + g) * NQ];
         if (!(P[0] > 0.0)) continue;
         double G[NP];
         for (int v = 0; v < NP; ++v) G[v] = P[v];
@@ -403,12 +331,12 @@ void Solver<Model>::apply_gate() {
         G[1] = P[1] - 2.0 * un * nx;
         G[2] = P[2] - 2.0 * un * ny;
         double W[NC];
-        central_upwind_flux(model_, P, G, nx, ny, gp_cos_[e * ngp_ + g], options_.rest_preserving, W);
-        const double weight = ngp_ == 1 ? 1.0 : gauss_w_[g];
+        central_upwind_flux(model_, P, G, nx, ny, geo_.gp_cos[e * geo_.gauss_points + g], options_.rest_preserving, W);
+        const double weight = geo_.gauss_points == 1 ? 1.0 : geo_.gauss_w[g];
         for (int v = 0; v < NC; ++v) wall[v] += weight * W[v];
       }
       // along the edge's normal (the update applies it with the cell's sign): only momentum
-      const double scale = (1.0 - open) * mesh_.edge_length[e] * faces_[c].inv_area;
+      const double scale = (1.0 - open) * mesh_.edge_length[e] * geo_.faces[c].inv_area;
       bed_source_[2 * c] -= scale * (sign * wall[Model::momentum_x] - momentum[0]) * sign;
       bed_source_[2 * c + 1] -= scale * (sign * wall[Model::momentum_y] - momentum[1]) * sign;
     }
@@ -489,74 +417,6 @@ double Solver<Model>::global_step(double dt_max) {
 }
 
 template <FlowModel Model>
-void Solver<Model>::set_decomposition(const Decomposition& decomposition, RankExchange& exchange) {
-  if (static_cast<int>(decomposition.owned.size()) != mesh_.n_cells)
-    throw std::invalid_argument("set_decomposition: a decomposition of another mesh");
-  if (!decomposition.region_numbers)
-    throw std::invalid_argument("set_decomposition: a region's decomposition expected (local_region)");
-  if (decomposition_) throw std::invalid_argument("set_decomposition: once per solver (a repartition builds a new one)");
-  if (options_.time_levels > 1) throw std::invalid_argument("set_decomposition: local time steps run on one rank");
-  decomposition_ = &decomposition;
-  exchange_ = &exchange;
-  const auto& owned = decomposition.owned;
-  // the step: from the edges of owned cells only (every edge is some rank's); the frozen films'
-  // bound: from owned cells only
-  for (int e = 0; e < mesh_.n_edges; ++e) {
-    const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
-    if (!owned[l] && !(r >= 0 && owned[r])) edge_cfl_radius_[e] = INFINITY;
-  }
-  for (int c = 0; c < mesh_.n_cells; ++c)
-    if (!owned[c]) film_dt_bound_[c] = INFINITY;
-  active_.restrict_seeds(decomposition.seedable);
-  seedable_cells_ = static_cast<int>(std::count(decomposition.seedable.begin(), decomposition.seedable.end(), 1));
-  all_seedable_live_ = false;
-  std::vector<int> watched;  // the received cells' blocks: material may arrive there
-  for (const auto& peer : decomposition.peers)
-    for (int c : peer.recv) watched.push_back(c / block_cells);
-  active_.watch_blocks(std::move(watched));
-  primitives_current_ = false;
-}
-
-template <FlowModel Model>
-void Solver<Model>::owned_outflow_parts(double dt) {
-  // each boundary edge's two factors from its cell's owner, in the whole mesh's list of boundary
-  // edges; +inf on every other rank
-  const std::size_t nb = boundary_edges_.size();
-  const std::vector<int>& slot = decomposition_->boundary_slot;
-  outflow_parts_.assign(2 * static_cast<std::size_t>(decomposition_->whole_boundary_edges), INFINITY);
-  for (std::size_t k = 0; k < nb; ++k) {
-    const int e = boundary_edges_[k];
-    const int c = mesh_.edge_cells[e][0];
-    if (!decomposition_->owned[c]) continue;  // (a cut edge's cell is never owned)
-    const std::size_t at = static_cast<std::size_t>(slot[k]);
-    const bool in = active_.edge_in(e);
-    const double H = in ? flux_[static_cast<std::size_t>(e) * NC] : 0.0;
-    const double f = options_.draining && H > 0.0 ? drain_[c] : 1.0;
-    outflow_parts_[2 * at] = in ? dt * mesh_.edge_length[e] * f : 0.0;
-    outflow_parts_[2 * at + 1] = H;
-  }
-}
-
-template <FlowModel Model>
-double Solver<Model>::finish_distributed_stage() {
-  // one reduction: the outflow's parts from their owners, and a failure on any rank, which ends
-  // the step on every rank
-  const std::string failure =
-      exchange_->finish_stage(outflow_parts_.data(), static_cast<int>(outflow_parts_.size()), bad_cell_, bad_message_);
-  bad_cell_ = -1;
-  if (!failure.empty()) {
-    U_ = U0_;
-    primitives_current_ = false;
-    throw RunFailure(failure);
-  }
-  // summed as stage_outflow sums; the edges out of the serial run's active set add zeros: no
-  // bit changes (the sum is never -0)
-  double out = 0.0;
-  for (std::size_t k = 0; k < outflow_parts_.size(); k += 2) out = std::fma(outflow_parts_[k], outflow_parts_[k + 1], out);
-  return out;
-}
-
-template <FlowModel Model>
 void Solver<Model>::restore_previous() {
   U_ = U0_;
   primitives_current_ = false;
@@ -578,7 +438,7 @@ void Solver<Model>::semi_discrete_rhs(std::vector<double>& R) {
   R.assign(static_cast<std::size_t>(NC) * n, 0.0);
   const double zero[NC] = {};
   for (const int c : active_.cells()) {
-    const CellFaces& faces = faces_[c];
+    const CellFaces& faces = geo_.faces[c];
     double Uc[NC], S[NC], acc[NC] = {}, rate[NC];
     load<NC>(U_.data(), c, n, Uc);
     for (int i = 0; i < 3; ++i) {

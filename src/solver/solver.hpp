@@ -16,6 +16,7 @@
 #include "solver/active_set.hpp"
 #include "scheme/boundaries.hpp"
 #include "solver/decomposition.hpp"
+#include "solver/geometry.hpp"
 #include "solver/rank_exchange.hpp"
 #include "solver/ssp.hpp"
 
@@ -41,7 +42,7 @@ class Solver {
   const Mesh& mesh() const { return mesh_; }
   const Model& model() const { return model_; }
   const SchemeOptions& options() const { return options_; }
-  const SlopeGeometry& slope(int c) const { return slope_[c]; }
+  const SlopeGeometry& slope(int c) const { return geo_.slope[c]; }
   int n_cells() const { return mesh_.n_cells; }
 
   // Conserved state, structure of arrays: cons(v)[cell].
@@ -220,38 +221,11 @@ class Solver {
   std::vector<char> prescribes_fraction_;       // per condition: what comes in carries its own fraction
   double stage_time_ = 0.0;                     // the time of the stage under way (boundary data)
   ActiveSet active_;
-  int ngp_;
-  std::array<double, 2> gauss_t_{}, gauss_w_{};
+  // the mesh as the scheme reads it (solver/geometry.hpp); set_decomposition leaves out the
+  // edges of other ranks' cells from the step (their radii infinite)
+  SchemeGeometry geo_;
   double eps4_;
 
-  // Per-cell data, precomputed once, stored cell by cell: what the reconstruction reads, and
-  // (one cache line) what the draining and the update read.
-  struct CellGeometry {
-    double vx[3], vy[3], vb[3];     // vertex offsets from the centroid, vertex beds
-    double lnx[3], lny[3];          // outward normal times length / area of local edge i (vertices i, i+1)
-    double cos_zeta;
-    int slot[3];                    // this side's first point in pts_
-    unsigned char side[3];          // 0: the cell is the edge's left cell
-  };
-  struct alignas(64) CellFaces {
-    double signed_len[3];           // length of local edge i; negative where the cell is its right cell
-    double area, inv_area;
-    int edge[3], nb[3];             // edge id; neighbour (-1: boundary)
-  };
-  // what a cell's surface level needs (the update's primitives read it: kept apart from the
-  // larger records)
-  struct CellBed {
-    double bed;                     // the bed at the centroid
-    double partial_below;           // a cell thinner than this is partially flooded (-inf: never)
-  };
-  std::vector<CellGeometry> geometry_;
-  std::vector<CellBed> bed_;
-  std::vector<CellFaces> faces_;
-  std::vector<LeastSquaresStencil> least_squares_;  // per cell (Barth–Jespersen, none)
-  std::vector<PlaneStencil> planes_;                // per cell (minmod)
-  std::vector<SlopeGeometry> slope_;          // per cell at the centroid
-  std::vector<double> gp_cos_;                // per edge and Gauss point: cos zeta
-  std::vector<double> edge_cfl_radius_;       // per edge: cfl * the smaller inradius of its cells
   // a model with a viscous stress (models: viscosity()): its momentum diffusion through the
   // interior edges (solver/fluxes.cpp, add_viscous_fluxes)
   static constexpr bool has_viscosity = ViscousModel<Model>;
@@ -259,7 +233,6 @@ class Solver {
   std::vector<std::array<double, 3>> edge_centroid_line_;  // per edge: (x_R - x_L) / |.|, 1 / |x_R - x_L|
   std::vector<double> edge_viscous_dt_;        // per edge: the step its viscous flux allows
   std::vector<std::array<double, 4>> velocity_gradient_;  // per cell: du/dx, du/dy, dv/dx, dv/dy
-  std::vector<std::array<double, 3>> sorted_bed_;  // per cell: vertex beds sorted
   std::vector<double> U_, U0_;                // conserved states
   // per cell, cell by cell: the primitives, the surface used for gradients, [Y]. Two
   // buffers: a stage reads cell_ (its start) while its update writes the next stage's into
@@ -277,7 +250,6 @@ class Solver {
   std::vector<double> bed_source_;            // per cell: x, y (well-balanced -weight grad b)
   AlignedVector<double> flux_;                // per edge: NC components (per unit length)
   std::vector<double> drain_;                 // per cell: outflow factor in [0, 1]
-  std::vector<int> boundary_edges_;
   long last_active_ = 0;  // the cells of the last step's active set
   long last_updates_ = 0;  // what the last step added to active_cell_steps
   // local time steps (empty without): per edge, the step its last flux allows and the flux its
@@ -309,8 +281,7 @@ class Solver {
   const Decomposition* decomposition_ = nullptr;
   RankExchange* exchange_ = nullptr;
   // receive_halo's: at a later stage, the active cells that read a received cell (after it
-  // reconstructed the others). (New members of this class go where they change no other's
-  // place: GCC then compiles the constructor's arithmetic as before, and the serial bits stay.)
+  // reconstructed the others)
   std::vector<int> late_cells_;
   std::vector<double> outflow_parts_;  // per boundary edge: the two factors of its part of the stage's outflow
   // the ghosts' states of this stage from their owners; at a later stage, while they travel,
@@ -331,14 +302,6 @@ class Solver {
   std::vector<int> budget_cells_;
   std::vector<CellBudget> budget_;
   std::vector<double> budget_expected_;  // per budgeted cell and component: the stage's explicit result
-  // a plan-view terrain (solver/terrain.cpp): set_up_terrain fills terrain_ and outflow_rise_
-  // (below; slope_ points into terrain_) and the factors the constructor derived from the chute
-  [[gnu::noinline]] void set_up_terrain();
-  // the constructor's geometry on the chute, which the public one then sets up on a terrain
-  // (kept apart: the chute's constructor compiles as before, and its bits stay)
-  struct ChuteGeometry {};
-  Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& model, const SchemeOptions& options,
-         std::vector<BoundaryCondition> conditions, ChuteGeometry);
   // the flow's bending into cell c on a terrain, and the model's implicit step with its load
   // (solver/terrain.cpp)
   double inflow_bending(int c) const;
@@ -347,13 +310,8 @@ class Solver {
   // the bed's reaction to the bending, with the kinks' turn of the inflow (solver/terrain.cpp)
   [[gnu::noinline]] void terrain_bed_reaction(int c, double* T) const;
   [[gnu::noinline]] void terrain_implicit_step(int c, double* Uc, const double* Us, double tau) const;
-  std::vector<TerrainSlope> terrain_;  // per cell; empty on the chute
-  // per cell and local edge: the bed's rise from the cell to its centroid mirrored across an
-  // outflow edge, on the cell's linear bed (0 elsewhere); empty on the chute, whose ghosts
-  // across any boundary stand on the cell's own bed
-  std::vector<double> outflow_rise_;
   // on a terrain, turns the pressure in the fluxes of the edges into the bed's plane (after
-  // compute_fluxes_at; no member of its own: a new member moved the chute's bits, issue 38)
+  // compute_fluxes_at)
   [[gnu::noinline]] void add_terrain_pressure(const int* edges, int count);
 };
 

@@ -60,9 +60,9 @@ template <FlowModel Model>
 inline void Solver<Model>::store_primitives(int c, const double* P, double Y, double* out) const {
   for (int k = 0; k < NP; ++k) out[k] = P[k];
   const double depth = P[0];
-  const CellBed& bed = bed_[c];
+  const CellBed& bed = geo_.bed[c];
   if (depth < bed.partial_below) {
-    const auto& b = sorted_bed_[c];
+    const auto& b = geo_.sorted_bed[c];
     out[NP] = depth > 0.0 ? flat_level(depth, b[0], b[1], b[2]) : bed.bed;
   } else {
     out[NP] = bed.bed + depth;
@@ -95,13 +95,13 @@ inline void Solver<Model>::euler_increment(int c, const double* U, const double*
   // at the stage's state U and acc the sum over the cell's edges of the applied flux times the
   // signed length,  Ue = base + dt (S - acc / |T|),  then the momenta + dt (the bed source).
   // base is U for a stage's Euler step, zero for the semi-discrete operator itself (dt = 1).
-  model_.explicit_source(U, slope_[c], S);
-  const double inv_area = faces_[c].inv_area;
+  model_.explicit_source(U, geo_.slope[c], S);
+  const double inv_area = geo_.faces[c].inv_area;
   for (int v = 0; v < NC; ++v) Ue[v] = base[v] + dt * (S[v] - acc[v] * inv_area);
   Ue[Model::momentum_x] += dt * bed_source_[2 * c];
   Ue[Model::momentum_y] += dt * bed_source_[2 * c + 1];
   if constexpr (Model::runs_on_terrain) {
-    if (slope_[c].terrain) {  // a plan-view terrain's bed reaction to the flow's bending
+    if (geo_.slope[c].terrain) {  // a plan-view terrain's bed reaction to the flow's bending
       double T[2];
       terrain_bed_reaction(c, T);
       Ue[Model::momentum_x] += dt * T[0];

@@ -29,10 +29,10 @@ void Solver<Model>::limit_thin_speed(int c, double* Uc) const {
   // |u| + 2 c, the largest speed a Riemann problem between those states reaches (the front of a
   // rarefaction into a dry bed, Ritter). Momentum, not mass, is clipped.
   auto bound = [&](const double* P, int k) {
-    return P[0] > 0.0 ? std::sqrt(P[1] * P[1] + P[2] * P[2]) + 2.0 * model_.celerity(P, slope_[k].cos_zeta) : 0.0;
+    return P[0] > 0.0 ? std::sqrt(P[1] * P[1] + P[2] * P[2]) + 2.0 * model_.celerity(P, geo_.slope[k].cos_zeta) : 0.0;
   };
   const double* self = &cell_[static_cast<std::size_t>(c) * NS];
-  const CellFaces& faces = faces_[c];
+  const CellFaces& faces = geo_.faces[c];
   double limit = bound(self, c);
   for (int k = 0; k < 3; ++k) {
     const int nb = faces.nb[k];
@@ -61,11 +61,11 @@ inline double Solver<Model>::explicit_stage(int k, const double* Ustage, const d
   const int na = static_cast<int>(active_.cells().size());
   const bool draining = options_.draining;
   if (draining && k + prefetch_distance < na) {  // the neighbours' draining factors, early
-    const CellFaces& later = faces_[active_.cells()[k + prefetch_distance]];
+    const CellFaces& later = geo_.faces[active_.cells()[k + prefetch_distance]];
     for (int m = 0; m < 3; ++m)
       if (later.nb[m] >= 0) __builtin_prefetch(&drain_[later.nb[m]]);
   }
-  const CellFaces& faces = faces_[c];
+  const CellFaces& faces = geo_.faces[c];
   double acc[NC] = {};
   for (int i = 0; i < 3; ++i) {
     const double* H = &flux_[static_cast<std::size_t>(faces.edge[i]) * NC];
@@ -119,9 +119,9 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
       double Uc[NC], Us[NC];
       const double h = explicit_stage(k, Ustage, U0, a0, dt, Uc, Us);
       const double before = Uc[frac];
-      if (slope_[c].terrain) terrain_implicit_step(c, Uc, Us, tau);  // (docs/terrain.md)
-      else model_.implicit_step(Uc, Us, slope_[c].cos_zeta, slope_[c].kappa, tau);
-      if constexpr (has_fraction) source += (Uc[frac] - before) * faces_[c].area;
+      if (geo_.slope[c].terrain) terrain_implicit_step(c, Uc, Us, tau);  // (docs/terrain.md)
+      else model_.implicit_step(Uc, Us, geo_.slope[c].cos_zeta, geo_.slope[c].kappa, tau);
+      if constexpr (has_fraction) source += (Uc[frac] - before) * geo_.faces[c].area;
       if (speed_limited(h)) limit_thin_speed(c, Uc);
       if (!store_state(c, Uc, Uout)) bad = true;
       cell_primitives(c, Uc, &next_[static_cast<std::size_t>(c) * NS]);  // the next stage's
@@ -141,14 +141,14 @@ double Solver<Model>::update(const double* Ustage, const double* U0, double a0, 
         double Uc[NC], Us[NC];
         depth_before[l] = explicit_stage(first + l, Ustage, U0, a0, dt, Uc, Us);
         for (int v = 0; v < NC; ++v) lanes::set(Ub[v], l, Uc[v]), lanes::set(Usb[v], l, Us[v]);
-        lanes::set(cos_zeta, l, slope_[c].cos_zeta);
-        lanes::set(kappa, l, slope_[c].kappa);
+        lanes::set(cos_zeta, l, geo_.slope[c].cos_zeta);
+        lanes::set(kappa, l, geo_.slope[c].kappa);
       }
       const CellLanes before = Ub[frac];
       model_.implicit_step(Ub, Usb, cos_zeta, kappa, tau);
       for (int l = 0; l < count; ++l) {
         const int c = active_.cells()[first + l];
-        if constexpr (has_fraction) source += (lanes::get(Ub[frac], l) - lanes::get(before, l)) * faces_[c].area;
+        if constexpr (has_fraction) source += (lanes::get(Ub[frac], l) - lanes::get(before, l)) * geo_.faces[c].area;
         if (speed_limited(depth_before[l])) {
           double Uc[NC];
           for (int v = 0; v < NC; ++v) Uc[v] = lanes::get(Ub[v], l);
