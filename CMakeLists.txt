@@ -91,6 +91,7 @@ add_library(granfv_core
   src/terrain/site.cpp
   src/terrain/rasterize.cpp
   src/app/aimec_command.cpp
+  src/app/commands.cpp
   src/app/terrain_command.cpp)
 target_include_directories(granfv_core PUBLIC src)
 # the sweep makes its chart with the source tree's tools/sweep_chart.py

@@ -38,6 +38,11 @@ add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/full_disk.sh
          ${GRANFV_MPI})
 set_tests_properties(full_disk PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# The code's shape: file, function and class sizes, model names, layers, citations against
+# docs/extending.md's table of exceptions (tools/structure)
+add_test(NAME structure COMMAND ${CMAKE_SOURCE_DIR}/tools/structure)
+set_tests_properties(structure PROPERTIES LABELS unit)
+
 # Every shipped scene, shortened, against stored norms (tests/regression/regression.py states the policy)
 add_test(NAME regression COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression.py $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
 set_tests_properties(regression PROPERTIES LABELS regression)

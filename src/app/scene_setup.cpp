@@ -69,20 +69,23 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
   for (const auto& s : sc.chute) h.number(s.length), h.number(s.zeta_start), h.number(s.zeta_end);
   h.number(sc.chute_x_start);
   h.text(sc.model);
-  h.number(sc.dry.gravity), h.number(sc.dry.basal_friction_angle);
-  if (sc.dry.bulk_density > 0) h.number(sc.dry.bulk_density);  // loads and pressures only: hashed when given
-  if (sc.dry.basal_law != 0) {  // hashed when not Coulomb, so Coulomb scenes keep their hashes
-    h.integer(sc.dry.basal_law);
-    for (double v : sc.dry.basal_parameters) h.number(v);
-  }
+  with_model(sc.model, [&]<class Model>() {  // the scene's model's parameters, as it declares them
+    const auto& p = sc.parameters_of<Model>();
+    const typename Model::Parameters defaults{};
+    for (const auto& k : Model::scene_keys) {
+      if (!k.field) continue;
+      if (k.hash == KeyHash::always) h.number(p.*k.field);
+      else if (p.*k.field != defaults.*k.field) h.text(k.key), h.number(p.*k.field);
+    }
+    if constexpr (requires { p.basal_law; p.basal_parameters; })
+      if (p.basal_law != 0) {  // hashed when not Coulomb, so Coulomb scenes keep their hashes
+        h.integer(p.basal_law);
+        for (double v : p.basal_parameters) h.number(v);
+      }
+  });
+  h.number(sc.initial.solid_fraction);
   if (sc.arrival_depth_given) h.number(sc.arrival_depth);
   if (sc.gate) h.text("gate"), h.number(sc.gate_x), h.number(sc.gate_opening_time);  // hashed when given
-  const auto& mx = sc.mixture;
-  for (double v : {mx.gravity, mx.basal_friction_angle, mx.solid_density, mx.fluid_density, mx.critical_solid_fraction,
-                   mx.permeability, mx.fluid_viscosity, mx.drag_coefficient, mx.dilatancy_k1, mx.dilatancy_k2, sc.initial.solid_fraction})
-    h.number(v);
-  if (mx.grain_diameter > 0) h.text("grain_diameter"), h.number(mx.grain_diameter);  // hashed when given
-  if (mx.mixture_viscosity > 0) h.text("mixture_viscosity"), h.number(mx.mixture_viscosity);
   for (const auto& p : sc.initial.profile) h.number(p[0]), h.number(p[1]);
   if (sc.site) {  // a terrain's releases (its mesh and bed are hashed above)
     for (std::size_t r = 0; r < sc.site->releases.size(); ++r) {

@@ -25,7 +25,7 @@ void Hasher::bytes(const void* data, std::size_t n) {
 
 namespace {
 
-constexpr char magic[8] = {'G', 'R', 'A', 'N', 'F', 'V', 'C', '3'};
+constexpr char magic[8] = {'G', 'R', 'A', 'N', 'F', 'V', 'C', '4'};
 constexpr std::uint64_t header_bytes = sizeof magic + 10 * 8;
 constexpr std::size_t chunk_bytes = 1 << 20;
 
@@ -130,14 +130,14 @@ void CheckpointReader::open() {
   char m[8] = {};
   if (size_ < header_bytes + 16) {
     if (size_ >= sizeof m) read_at(0, sizeof m, m);
-    if (std::memcmp(m, magic, 7) != 0) throw InputError(path_, "", "not a granfv checkpoint (expected the header GRANFVC3)");
+    if (std::memcmp(m, magic, 7) != 0) throw InputError(path_, "", "not a granfv checkpoint (expected the header GRANFVC4)");
     throw InputError(path_, "", "truncated checkpoint (expected more data)");
   }
   read_at(0, sizeof m, m);
   if (std::memcmp(m, magic, sizeof magic) != 0)
     throw InputError(path_, "", std::memcmp(m, magic, 7) == 0 ? "a checkpoint of an older granfv (header " + std::string(m, 8) +
-                                                                    "; this one reads GRANFVC3): rerun from the start"
-                                                              : "not a granfv checkpoint (expected the header GRANFVC3)");
+                                                                    "; this one reads GRANFVC4): rerun from the start"
+                                                              : "not a granfv checkpoint (expected the header GRANFVC4)");
   // the sum of every byte before the last 8, a chunk at a time
   std::uint64_t stored = 0;
   read_at(size_ - 8, 8, &stored);

@@ -1,7 +1,8 @@
 // Checkpoints: the complete state of a run in one binary file, with the scene's hash (so a
 // checkpoint from another scene is refused) and a checksum (so a corrupt one is refused).
 // Written to a temporary name and renamed. A restarted run continues bitwise identically.
-// Format GRANFVC3 (little-endian): the header (magic, the counters of Checkpoint), then per
+// Format GRANFVC4 (little-endian; GRANFVC3's layout, with the scene hash that takes each model's
+// declared keys, models/scene_keys.hpp): the header (magic, the counters of Checkpoint), then per
 // cell of the whole mesh in its order a record of n_cons + n_peaks doubles (the conserved state,
 // then the running peaks: app/run_parts.hpp), then the output list, then the FNV-1a sum of all
 // the bytes before it. Cell records let a distributed run stream the cells through its root a

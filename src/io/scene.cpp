@@ -7,11 +7,13 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <type_traits>
 #include <toml++/toml.h>
 
 #include "common/error.hpp"
 #include "common/files.hpp"
 #include "models/basal_laws.hpp"
+#include "models/model.hpp"
 #include "models/registry.hpp"
 
 namespace granfv {
@@ -49,30 +51,10 @@ Scene read_scene(const std::string& path, const std::vector<SceneOverride>& over
   return read_scene_text(text, path, overrides);
 }
 
-Scene read_scene_text(const std::string& text, const std::string& path, const std::vector<SceneOverride>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream s;
-    s << "line " << e.source().begin.line;
-    if (e.source().begin.line == 0) throw InputError(path, "", "cannot read the scene file: " + std::string(e.description()));
-    throw InputError(path, s.str(), "TOML syntax error: " + std::string(e.description()));
-  }
-  for (const auto& o : overrides) apply_override(root, o);  // io/scene_overrides.cpp
-  Scene sc;
-  sc.file = path;
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  Section top(path, "", &root,
-              {"name", "description", "mesh", "terrain", "chute", "model", "initial", "boundaries", "gate", "time", "numerics", "output"});
-  sc.name = top.any_string("name", std::filesystem::path(path).stem().string());
-  if (const std::string why = invalid_name_reason(sc.name); !why.empty())
-    top.fail("name", "\"" + sc.name + "\" " + why + " (the name becomes file names: expected 1 to 100 of A-Z a-z 0-9 _ . -, "
-                     "not starting with . or -" + (root.contains("name") ? "" : "; the file's stem is the default, give name = ...") + ")");
-  top.any_string("description", "");
+namespace {
 
-  // [mesh]
-  const bool on_terrain = root.contains("terrain");
+// [mesh], or a terrain scene's [terrain] (io/scene_terrain.cpp): the mesh and its parameters
+void read_mesh(const std::string& path, const toml::table& root, Scene& sc, bool on_terrain) {
   if (on_terrain) {  // the mesh and the release from a DEM and vector files (docs/terrain.md)
     for (const char* other : {"mesh", "chute", "initial"})
       if (root.contains(other))
@@ -81,7 +63,7 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   } else {
     Section mesh(path, "mesh", sub(path, root, "mesh", true), {"file", "parameters"});
     const std::string mesh_file = mesh.any_string("file", "", true);
-    sc.mesh_file = (dir / mesh_file).lexically_normal().string();
+    sc.mesh_file = (std::filesystem::path(path).parent_path() / mesh_file).lexically_normal().string();
     const std::string ext = std::filesystem::path(mesh_file).extension().string();
     if (ext != ".msh" && ext != ".geo")
       mesh.fail("file", "expected a .msh or .geo file, found \"" + mesh_file + "\" (unknown mesh file extension '" + ext + "')");
@@ -103,8 +85,10 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
       }
     }
   }
+}
 
-  // [chute]: a list of segments; absent means a horizontal plane
+// [chute]: a list of segments; absent means a horizontal plane
+void read_chute(const std::string& path, const toml::table& root, Scene& sc) {
   Section chute(path, "chute", sub(path, root, "chute", false), {"segments", "x_start"});
   sc.chute_x_start = chute.number_or("x_start", 0.0, -INFINITY, INFINITY, " m");
   if (const toml::array* segs = chute.array("segments")) {
@@ -126,87 +110,122 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
     }
   }
   if (sc.chute.empty()) sc.chute.push_back({1.0, 0.0, 0.0});
+}
 
-  // [model]
-  const std::set<std::string> mixture_keys = {"solid_density", "fluid_density", "critical_solid_fraction", "permeability",
-                                              "fluid_viscosity", "drag_coefficient", "dilatancy_k1", "dilatancy_k2",
-                                              "grain_diameter", "mixture_viscosity"};
-  std::vector<std::string> model_keys = {"kind", "basal_friction_angle", "gravity", "earth_pressure_coefficient",
-                                         "bulk_density", "basal_law"};
-  model_keys.insert(model_keys.end(), mixture_keys.begin(), mixture_keys.end());
-  for (int i = 0; i < n_basal_laws; ++i)  // every basal law's keys (models/basal_laws.hpp)
-    with_basal_law(i, [&]<class Law>() {
-      for (const auto& p : Law::parameters) model_keys.push_back(p.key);
+// A model that takes basal laws (models/basal_laws.hpp): its Parameters hold the law's index and
+// values.
+template <class Model>
+concept WithBasalLaws = requires(typename Model::Parameters p) {
+  p.basal_law = 0;
+  p.basal_parameters[0] = 0.0;
+};
+
+// the name of the first model of the table with basal laws, for messages
+std::string basal_law_model() {
+  std::string name;
+  for (const auto& m : model_name_list())
+    with_model(m, [&]<class Model>() {
+      if (name.empty() && WithBasalLaws<Model>) name = Model::name;
     });
-  Section model(path, "model", sub(path, root, "model", true), std::set<std::string>(model_keys.begin(), model_keys.end()));
+  return name;
+}
+
+// [model] basal_law and the law's parameters; another law's keys are refused
+template <class Model>
+void read_basal_law(Section& model, typename Model::Parameters& p) {
+  std::string laws;
+  for (int i = 0; i < n_basal_laws; ++i) with_basal_law(i, [&]<class Law>() { laws += std::string(laws.empty() ? "" : ", ") + Law::name; });
+  const std::string law_name = model.has("basal_law") ? model.any_string("basal_law", "coulomb") : "coulomb";
+  p.basal_law = basal_law_index(law_name);
+  if (p.basal_law < 0) model.fail("basal_law", "unknown law \"" + law_name + "\" (expected one of " + laws + ")");
+  for (int i = 0; i < n_basal_laws; ++i)
+    with_basal_law(i, [&]<class Law>() {
+      for (std::size_t k = 0; k < Law::parameters.size(); ++k) {
+        const BasalParameter& q = Law::parameters[k];
+        if (i != p.basal_law) {
+          if (model.has(q.key)) model.fail(q.key, std::string("is a parameter of the ") + Law::name + " law, not of " + law_name);
+          continue;
+        }
+        const bool angle = std::string(q.unit) == " degrees";
+        const double value = std::isnan(q.default_value) ? model.number(q.key, q.low, q.high, q.unit)
+                                                          : model.number_or(q.key, q.default_value, q.low, q.high, q.unit);
+        p.basal_parameters[k] = value * (angle ? deg : 1.0);
+      }
+    });
+}
+
+// what the model's keys refuse: another model's key, the basal laws' keys in a model without them
+template <class Model>
+void refuse_other_keys(Section& model) {
+  const std::string kind = std::string(" model (kind = \"") + Model::name + "\") takes none";
+  auto reason = [](const std::string& key) {
+    for (const RefusedKey& r : Model::refused_keys)
+      if (key == r.key) return std::string(" (") + r.why + ")";
+    return std::string();
+  };
+  auto own = [](const std::string& key) {
+    for (const auto& k : Model::scene_keys)
+      if (key == k.key) return true;
+    return false;
+  };
+  for (const auto& other : model_name_list())
+    with_model(other, [&]<class Other>() {
+      for (const auto& k : Other::scene_keys)
+        if (!own(k.key) && model.has(k.key))
+          model.fail(k.key, std::string("is a parameter of the ") + Other::name + " model" + reason(k.key) + "; the " +
+                                Model::name + kind);
+    });
+  if constexpr (!WithBasalLaws<Model>) {
+    const std::string owner = basal_law_model();
+    if (model.has("basal_law"))
+      model.fail("basal_law", "is a key of the " + owner + " model" + reason("basal_law") + "; the " + Model::name + kind);
+    for (int i = 0; i < n_basal_laws; ++i)
+      with_basal_law(i, [&]<class Law>() {
+        for (const auto& q : Law::parameters)
+          if (model.has(q.key))
+            model.fail(q.key, "is a parameter of the " + owner + " model's " + Law::name + " law; the " + Model::name + kind);
+      });
+  }
+}
+
+// [model] of one model: its keys as it declares them (models/scene_keys.hpp)
+template <class Model>
+void read_model_keys(Section& model, typename Model::Parameters& p) {
+  refuse_other_keys<Model>(model);
+  for (const auto& k : Model::scene_keys) {
+    const double scale = std::string(k.unit) == " degrees" ? deg : 1.0;
+    const double value = k.required ? model.number(k.key, k.low, k.high, k.unit, nullptr, k.open_high)
+                                    : model.number_or(k.key, k.field ? p.*k.field / scale : k.low, k.low, k.high, k.unit, k.open_high);
+    if (k.field) p.*k.field = value * scale;
+  }
+  if constexpr (WithBasalLaws<Model>) read_basal_law<Model>(model, p);
+  if (const KeyFault fault = Model::check(p); !fault.first.empty()) model.fail(fault.first, fault.second);
+}
+
+// [model]: its kind and that model's parameters
+void read_model(const std::string& path, const toml::table& root, Scene& sc, bool on_terrain) {
+  std::set<std::string> keys = {"kind", "basal_law"};  // every model's and every basal law's
+  for (const auto& m : model_name_list())
+    with_model(m, [&]<class Model>() {
+      for (const auto& k : Model::scene_keys) keys.insert(k.key);
+    });
+  for (int i = 0; i < n_basal_laws; ++i)  // (models/basal_laws.hpp)
+    with_basal_law(i, [&]<class Law>() {
+      for (const auto& p : Law::parameters) keys.insert(p.key);
+    });
+  Section model(path, "model", sub(path, root, "model", true), keys);
   const std::vector<std::string> kinds = model_name_list();  // models/registry.hpp
   sc.model = model.string("kind", std::set<std::string>(kinds.begin(), kinds.end()));
-  if (on_terrain) {
-    bool runs = false;
-    with_model(sc.model, [&]<class Model>() { runs = Model::runs_on_terrain; });
-    if (!runs) model.fail("kind", "the " + sc.model + " model does not run on a terrain yet (expected the dry model)");
-  }
-  const double delta = model.number("basal_friction_angle", 0.0, 90.0, " degrees", nullptr, true) * deg;
-  const double gravity = model.number_or("gravity", 9.81, 0.0, 1000.0, " m/s^2");
-  if (sc.model == "dry") {
-    for (const auto& k : mixture_keys)
-      if (model.has(k)) model.fail(k, "is a mixture parameter; the dry model (kind = \"dry\") takes none");
-    sc.dry.basal_friction_angle = delta;
-    sc.dry.gravity = gravity;
-    // the paper's K = 1 (Appendix B): the key is accepted for it and refused for any other value
-    model.number_or("earth_pressure_coefficient", 1.0, 1.0, 1.0, " (only K = 1 is implemented)");
-    if (model.has("bulk_density")) sc.dry.bulk_density = model.number("bulk_density", 1e-9, INFINITY, " kg/m^3");
-    // the basal law and its parameters; another law's keys are refused
-    std::string laws;
-    for (int i = 0; i < n_basal_laws; ++i) with_basal_law(i, [&]<class Law>() { laws += std::string(laws.empty() ? "" : ", ") + Law::name; });
-    const std::string law_name = model.has("basal_law") ? model.any_string("basal_law", "coulomb") : "coulomb";
-    sc.dry.basal_law = basal_law_index(law_name);
-    if (sc.dry.basal_law < 0) model.fail("basal_law", "unknown law \"" + law_name + "\" (expected one of " + laws + ")");
-    for (int i = 0; i < n_basal_laws; ++i)
-      with_basal_law(i, [&]<class Law>() {
-        for (std::size_t k = 0; k < Law::parameters.size(); ++k) {
-          const BasalParameter& p = Law::parameters[k];
-          if (i != sc.dry.basal_law) {
-            if (model.has(p.key)) model.fail(p.key, std::string("is a parameter of the ") + Law::name + " law, not of " + law_name);
-            continue;
-          }
-          const bool angle = std::string(p.unit) == " degrees";
-          const double value = std::isnan(p.default_value) ? model.number(p.key, p.low, p.high, p.unit)
-                                                            : model.number_or(p.key, p.default_value, p.low, p.high, p.unit);
-          sc.dry.basal_parameters[k] = value * (angle ? deg : 1.0);
-        }
-      });
-  } else {
-    auto& mx = sc.mixture;
-    mx.basal_friction_angle = delta;
-    mx.gravity = gravity;
-    mx.solid_density = model.number("solid_density", 1e-9, INFINITY, " kg/m^3");
-    mx.fluid_density = model.number("fluid_density", 0.0, INFINITY, " kg/m^3");
-    if (mx.fluid_density >= mx.solid_density)
-      model.fail("fluid_density", "must be below solid_density (grains heavier than the fluid)");
-    mx.critical_solid_fraction = model.number("critical_solid_fraction", 0.0, 1.0, "", nullptr, true);
-    if (!(mx.critical_solid_fraction > 0)) model.fail("critical_solid_fraction", "expected a number in (0, 1)");
-    mx.permeability = model.number("permeability", 1e-20, 1.0, " m^2");
-    mx.fluid_viscosity = model.number("fluid_viscosity", 0.0, INFINITY, " Pa s");
-    mx.drag_coefficient = model.number("drag_coefficient", 0.0, INFINITY, " N s/m^3");
-    mx.dilatancy_k1 = model.number("dilatancy_k1", 0.0, INFINITY, "");
-    mx.dilatancy_k2 = model.number("dilatancy_k2", 0.0, INFINITY, "");
-    if (model.has("grain_diameter")) mx.grain_diameter = model.number("grain_diameter", 1e-9, 1.0, " m");
-    if (model.has("mixture_viscosity")) mx.mixture_viscosity = model.number("mixture_viscosity", 0.0, 1e6, " Pa s");
-    if (mx.mixture_viscosity > 0 && !(mx.fluid_density > 0))  // its step bound takes the least density
-      model.fail("mixture_viscosity", "needs a fluid_density above 0");
-    if (model.has("earth_pressure_coefficient")) model.fail("earth_pressure_coefficient", "is not a mixture parameter");
-    if (model.has("basal_law")) model.fail("basal_law", "is a dry-model key (the mixture's friction is Coulomb with dilatancy)");
-    for (int i = 0; i < n_basal_laws; ++i)
-      with_basal_law(i, [&]<class Law>() {
-        for (const auto& p : Law::parameters)
-          if (model.has(p.key)) model.fail(p.key, std::string("is a parameter of the dry model's ") + Law::name + " law");
-      });
-    if (model.has("bulk_density"))
-      model.fail("bulk_density", "is not a mixture parameter (its density follows from solid_density, fluid_density and the solid fraction)");
-  }
+  with_model(sc.model, [&]<class Model>() {
+    if (on_terrain && !Model::runs_on_terrain)
+      model.fail("kind", "the " + sc.model + " model does not run on a terrain yet (expected the " +
+                             std::tuple_element_t<0, Models>::name + " model)");
+    read_model_keys<Model>(model, sc.parameters_of<Model>());
+  });
+}
 
-  // [initial]
+// [initial], or a terrain scene's releases
+void read_initial(const std::string& path, const toml::table& root, Scene& sc, bool on_terrain) {
   if (on_terrain) {
     sc.initial.kind = "release";  // the site's releases (io/scene_terrain.cpp)
   } else {
@@ -249,16 +268,20 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
       const auto v = init.numbers("velocity", 2);
       ic.velocity = {v[0], v[1]};
     }
-    if (sc.model == "mixture") {
+    bool transports_fraction = false;  // the release's solid fraction: for a model that carries one
+    with_model(sc.model, [&]<class Model>() { transports_fraction = FractionModel<Model>; });
+    if (transports_fraction) {
       ic.solid_fraction = init.number("solid_fraction", 0.0, 1.0, "", nullptr, true);
       if (!(ic.solid_fraction > 0)) init.fail("solid_fraction", "expected a number in (0, 1), found 0");
     } else if (init.has("solid_fraction")) {
       init.fail("solid_fraction", "is for the mixture model only");
     }
   }
+}
 
-  // [boundaries]: mesh name = "wall" | "outflow" | { kind = "inflow", depth = .., velocity = [..] }
-  //   | { kind = "discharge", discharge = q } | { kind = "fixed_depth", depth = h }
+// [boundaries]: mesh name = "wall" | "outflow" | { kind = "inflow", depth = .., velocity = [..] }
+//   | { kind = "discharge", discharge = q } | { kind = "fixed_depth", depth = h }
+void read_boundaries(const std::string& path, const toml::table& root, Scene& sc) {
   if (const toml::table* b = sub(path, root, "boundaries", false)) {
     for (const auto& [key, node] : *b) {
       const std::string name(key.str());
@@ -296,8 +319,10 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
       sc.boundaries[name] = spec;
     }
   }
+}
 
-  // [time]
+// [time]
+void read_time(const std::string& path, const toml::table& root, Scene& sc) {
   Section time(path, "time", sub(path, root, "time", true),
                {"end", "output_interval", "output_times", "max_steps", "min_time_step", "kinetic_energy_stop"});
   sc.end_time = time.number("end", 1e-9, INFINITY, " s");  // a run of no time is a slip
@@ -316,8 +341,10 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   sc.max_steps = static_cast<long>(time.number_or("max_steps", 1e8, 1.0, 1e15));
   sc.min_time_step = time.number_or("min_time_step", 1e-10, 0.0, INFINITY, " s");
   sc.kinetic_energy_stop = time.number_or("kinetic_energy_stop", 0.0, 0.0, 1.0, " (a fraction of the peak kinetic energy)", true);
+}
 
-  // [gate]
+// [gate]
+void read_gate(const std::string& path, const toml::table& root, Scene& sc) {
   if (const toml::table* g = sub(path, root, "gate", false)) {
     Section gate(path, "gate", g, {"x", "opening_time"});
     sc.gate = true;
@@ -325,8 +352,10 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
     sc.gate_x = gate.number("x", -INFINITY, INFINITY, " m");
     sc.gate_opening_time = gate.number("opening_time", 0.0, INFINITY, " s");
   }
+}
 
-  // [numerics]
+// [numerics] (after [initial] and [boundaries]: their speeds are checked against max_speed)
+void read_numerics(const std::string& path, const toml::table& root, Scene& sc, bool on_terrain) {
   Section num(path, "numerics", sub(path, root, "numerics", false),
               {"order", "limiter", "time_integrator", "edge_gauss_points", "cfl", "desingularisation_depth", "draining",
                "wet_dry_reconstruction", "rest_preserving", "dry_depth", "speed_limit_depth", "max_speed", "active_set",
@@ -375,11 +404,15 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
   if (o.time_levels > 1) {  // what local time steps are built for (docs/scheme.md, "Local time steps")
     if (o.time_integrator != TimeIntegrator::ssp_rk2)
       num.fail("time_levels", "local time steps need time_integrator = \"ssp_rk2\" (the scene gives \"" + ti + "\")");
-    if (sc.model != "dry") num.fail("time_levels", "local time steps are built for model.kind = \"dry\" only");
+    bool local_steps = false;  // the solver's local time steps take one lane per cell and no fraction
+    with_model(sc.model, [&]<class Model>() { local_steps = Model::implicit_step_lanes == 1 && !FractionModel<Model>; });
+    if (!local_steps) num.fail("time_levels", "local time steps are built for model.kind = \"dry\" only");
     if (sc.gate) num.fail("time_levels", "local time steps take no [gate]");
   }
+}
 
-  // [output]
+// [output]
+void read_output(const std::string& path, const toml::table& root, Scene& sc) {
   Section out(path, "output", sub(path, root, "output", false),
               {"directory", "frame", "fields", "at_rest_depth", "at_rest_speed", "front_depth", "arrival_depth", "probes",
                "checkpoint_interval"});
@@ -409,6 +442,41 @@ Scene read_scene_text(const std::string& text, const std::string& path, const st
       sc.probes.push_back({probe, s.number("x", -INFINITY, INFINITY, " m"), s.number_or("y", 0.0, -INFINITY, INFINITY, " m")});
     }
   }
+}
+
+}  // namespace
+
+Scene read_scene_text(const std::string& text, const std::string& path, const std::vector<SceneOverride>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << "line " << e.source().begin.line;
+    if (e.source().begin.line == 0) throw InputError(path, "", "cannot read the scene file: " + std::string(e.description()));
+    throw InputError(path, s.str(), "TOML syntax error: " + std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(root, o);  // io/scene_overrides.cpp
+  Scene sc;
+  sc.file = path;
+  Section top(path, "", &root,
+              {"name", "description", "mesh", "terrain", "chute", "model", "initial", "boundaries", "gate", "time", "numerics", "output"});
+  sc.name = top.any_string("name", std::filesystem::path(path).stem().string());
+  if (const std::string why = invalid_name_reason(sc.name); !why.empty())
+    top.fail("name", "\"" + sc.name + "\" " + why + " (the name becomes file names: expected 1 to 100 of A-Z a-z 0-9 _ . -, "
+                     "not starting with . or -" + (root.contains("name") ? "" : "; the file's stem is the default, give name = ...") + ")");
+  top.any_string("description", "");
+  // the sections in this order: a scene with several faults reports the first of them
+  const bool on_terrain = root.contains("terrain");
+  read_mesh(path, root, sc, on_terrain);
+  read_chute(path, root, sc);
+  read_model(path, root, sc, on_terrain);
+  read_initial(path, root, sc, on_terrain);
+  read_boundaries(path, root, sc);
+  read_time(path, root, sc);
+  read_gate(path, root, sc);
+  read_numerics(path, root, sc, on_terrain);
+  read_output(path, root, sc);
   return sc;
 }
 

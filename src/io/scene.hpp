@@ -11,8 +11,7 @@
 
 #include "chute/profile.hpp"
 #include "mesh/gmsh_io.hpp"
-#include "models/dry.hpp"
-#include "models/mixture.hpp"
+#include "models/registry.hpp"
 #include "scheme/options.hpp"
 #include "scheme/boundaries.hpp"
 #include "terrain/site.hpp"
@@ -61,15 +60,15 @@ struct Scene {
   std::vector<ChuteSegment> chute;
   double chute_x_start = 0.0;  // x where the first segment begins
   // model
-  std::string model = "dry";  // a name of models/registry.hpp's table: dry | mixture
-  DryModel::Parameters dry;
-  MixtureModel::Parameters mixture;
+  std::string model{std::tuple_element_t<0, Models>::name};  // a name of models/registry.hpp's table
+  ModelParameters parameters;  // every model's: the scene's model's from [model], the others' defaults
+  template <class Model>
+  typename Model::Parameters& parameters_of() { return std::get<typename Model::Parameters>(parameters); }
+  template <class Model>
+  const typename Model::Parameters& parameters_of() const { return std::get<typename Model::Parameters>(parameters); }
   // the scene's model of that type, from its parameters
   template <class Model>
-  Model model_of() const {
-    if constexpr (std::is_same_v<Model, DryModel>) return DryModel(dry);
-    else return MixtureModel(mixture);
-  }
+  Model model_of() const { return Model(parameters_of<Model>()); }
   InitialCondition initial;
   std::map<std::string, BoundarySpec> boundaries;  // mesh name -> kind (wall, outflow, inflow map to themselves)
   // time

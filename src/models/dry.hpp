@@ -13,6 +13,7 @@
 
 #include "chute/profile.hpp"
 #include "models/basal_laws.hpp"
+#include "models/scene_keys.hpp"
 
 namespace granfv {
 
@@ -30,6 +31,18 @@ struct DryModel {
     int basal_law = 0;                    // in models/basal_laws.hpp's table (0: Coulomb)
     std::array<double, 4> basal_parameters{};  // that law's, in its table's order (angles in rad)
   };
+  // its [model] keys (models/scene_keys.hpp); the basal law's come from models/basal_laws.hpp
+  static constexpr std::array<ModelKey<Parameters>, 4> scene_keys{{
+      {"basal_friction_angle", " degrees", 0.0, 90.0, true, true, &Parameters::basal_friction_angle},
+      {"gravity", " m/s^2", 0.0, 1000.0, false, false, &Parameters::gravity},
+      // the paper's K = 1 (Appendix B): the key is accepted for it and refused for any other value
+      {"earth_pressure_coefficient", " (only K = 1 is implemented)", 1.0, 1.0, false, false, nullptr},
+      // loads and pressures only: hashed where given
+      {"bulk_density", " kg/m^3", 1e-9, INFINITY, false, false, &Parameters::bulk_density, KeyHash::when_set},
+  }};
+  static constexpr std::array<RefusedKey, 0> refused_keys{};
+  static KeyFault check(const Parameters&) { return {}; }
+
   Parameters param;
   double tan_delta = 0.0;
 

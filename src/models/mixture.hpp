@@ -24,6 +24,7 @@
 
 #include "chute/profile.hpp"
 #include "models/coulomb.hpp"
+#include "models/scene_keys.hpp"
 
 namespace granfv {
 
@@ -70,6 +71,32 @@ struct MixtureModel {
     // momentum (docs/mixture.md, "A short-wave cutoff"); 0: none, the paper's model
     double mixture_viscosity = 0.0;
   };
+  // its [model] keys (models/scene_keys.hpp)
+  static constexpr std::array<ModelKey<Parameters>, 12> scene_keys{{
+      {"basal_friction_angle", " degrees", 0.0, 90.0, true, true, &Parameters::basal_friction_angle},
+      {"gravity", " m/s^2", 0.0, 1000.0, false, false, &Parameters::gravity},
+      {"solid_density", " kg/m^3", 1e-9, INFINITY, false, true, &Parameters::solid_density},
+      {"fluid_density", " kg/m^3", 0.0, INFINITY, false, true, &Parameters::fluid_density},
+      {"critical_solid_fraction", "", 0.0, 1.0, true, true, &Parameters::critical_solid_fraction},
+      {"permeability", " m^2", 1e-20, 1.0, false, true, &Parameters::permeability},
+      {"fluid_viscosity", " Pa s", 0.0, INFINITY, false, true, &Parameters::fluid_viscosity},
+      {"drag_coefficient", " N s/m^3", 0.0, INFINITY, false, true, &Parameters::drag_coefficient},
+      {"dilatancy_k1", "", 0.0, INFINITY, false, true, &Parameters::dilatancy_k1},
+      {"dilatancy_k2", "", 0.0, INFINITY, false, true, &Parameters::dilatancy_k2},
+      {"grain_diameter", " m", 1e-9, 1.0, false, false, &Parameters::grain_diameter, KeyHash::when_set},
+      {"mixture_viscosity", " Pa s", 0.0, 1e6, false, false, &Parameters::mixture_viscosity, KeyHash::when_set},
+  }};
+  static constexpr std::array<RefusedKey, 1> refused_keys{{
+      {"bulk_density", "its density follows from solid_density, fluid_density and the solid fraction"},
+  }};
+  static KeyFault check(const Parameters& p) {
+    if (p.fluid_density >= p.solid_density) return {"fluid_density", "must be below solid_density (grains heavier than the fluid)"};
+    if (!(p.critical_solid_fraction > 0)) return {"critical_solid_fraction", "expected a number in (0, 1)"};
+    if (p.mixture_viscosity > 0 && !(p.fluid_density > 0))  // its step bound takes the least density
+      return {"mixture_viscosity", "needs a fluid_density above 0"};
+    return {};
+  }
+
   Parameters param;
 
   // tan(delta), tan(89 deg - delta), tan(89 deg): mu_s = tan(delta + psi) by the addition formula

@@ -7,6 +7,7 @@
 #include <concepts>
 
 #include "chute/profile.hpp"
+#include "models/scene_keys.hpp"
 
 namespace granfv {
 
@@ -38,6 +39,11 @@ concept FlowModel = requires(const M model, const double* P, const double* Uc, d
   { M::bench_parameters() } -> std::convertible_to<typename M::Parameters>;  // granfv bench's material
   { M::rest_is_steady } -> std::convertible_to<bool>;
   { M::runs_on_terrain } -> std::convertible_to<bool>;  // its equations on a plan-view terrain are built
+  // its [model] keys, the other models' keys it refuses with a reason, and the check of their
+  // values together (models/scene_keys.hpp)
+  { M::scene_keys[0] } -> std::convertible_to<ModelKey<typename M::Parameters>>;
+  { M::refused_keys.size() } -> std::convertible_to<std::size_t>;
+  { M::check(typename M::Parameters{}) } -> std::convertible_to<KeyFault>;
   model.conserved(P, U);                                // primitive -> conserved
   model.primitive(Uc, x, x, U);                         // conserved -> primitive, with the velocities
   { model.depth(Uc) } -> std::convertible_to<double>;

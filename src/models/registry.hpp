@@ -16,6 +16,15 @@ using Models = std::tuple<DryModel, MixtureModel>;
 // X(Model) for every model of the table (the explicit instantiations)
 #define GRANFV_EACH_MODEL(X) X(DryModel) X(MixtureModel)
 
+// every model's parameters, one of each (a Scene holds them: io/scene.hpp)
+template <class T>
+struct ParametersOf;
+template <class... M>
+struct ParametersOf<std::tuple<M...>> {
+  using type = std::tuple<typename M::Parameters...>;
+};
+using ModelParameters = ParametersOf<Models>::type;
+
 // Calls f.template operator()<Model>() for the model of this name; false when none has it.
 template <class F>
 inline bool with_model(const std::string& name, F&& f) {

@@ -217,12 +217,12 @@ double release_distance(const std::vector<double>& a, const std::vector<double>&
 }
 
 ConsistencyResult consistency(const std::string& model, double size, const SchemeOptions& options) {
-  if (model == "dry") {
+  if (model == DryModel::name) {
     ConsistencyResult r = check(DryModel(DryModel::Parameters{}), model, size, options);
     r.components = {"h", "hu", "hv"};
     return r;
   }
-  if (model == "mixture") {
+  if (model == MixtureModel::name) {
     MixtureModel::Parameters p;
     p.solid_density = 2700;
     p.fluid_density = 1100;

@@ -25,7 +25,7 @@ struct ConsistencyResult {
   std::vector<std::string> components;
 };
 
-// model: "dry" or "mixture"; the fields vary in phi (mixture) and the chute in zeta.
+// model: the dry model's or the mixture's name; the fields vary in phi (mixture) and the chute in zeta.
 ConsistencyResult consistency(const std::string& model, double size, const SchemeOptions& options);
 
 // A moving case with a varying fraction: a smooth cap of mixture (phi 0.50 to 0.60 along the

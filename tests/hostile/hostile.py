@@ -253,7 +253,7 @@ def restart_case(name, ckpt, message, scene=ok_scene):
     case(f"restart: {name}", run(scene, out, "--restart", ckpt), 2, message, out=out)
 
 
-HEAD = 8 + 4 * 8  # magic, hash, n_cells, n_cons, n_peaks (GRANFVC3, src/io/checkpoint.cpp)
+HEAD = 8 + 4 * 8  # magic, hash, n_cells, n_cons, n_peaks (GRANFVC4, src/io/checkpoint.cpp)
 n_cells = struct.unpack_from("<Q", good, 16)[0]
 state_at = HEAD + 6 * 8  # time, outflow, steps, cell_steps, next, written; then the cells' records
 restart_case("a directory", d, "is a directory")

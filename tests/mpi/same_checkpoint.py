@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Run by tests/mpi/test_mpi.sh: two checkpoints (src/io/checkpoint.cpp, GRANFVC3) hold the same
+"""Run by tests/mpi/test_mpi.sh: two checkpoints (src/io/checkpoint.cpp, GRANFVC4) hold the same
 bytes, but that B's output list may name a distributed run's NAME_NNNN.pvtu where A's names
 NAME_NNNN.vtu (its checksum then differs too). Exit 0 when they agree.
 Usage: same_checkpoint.py A.ckpt B.ckpt"""

@@ -54,11 +54,9 @@ Scene stress_scene(const std::string& name, const GeoParameters& reduced = {}) {
 double end_time(const Scene& sc, double reduced) { return full_size() ? sc.end_time : reduced; }
 
 template <class Model>
-Model model_of(const Scene& sc);
-template <>
-DryModel model_of<DryModel>(const Scene& sc) { return DryModel(sc.dry); }
-template <>
-MixtureModel model_of<MixtureModel>(const Scene& sc) { return MixtureModel(sc.mixture); }
+Model model_of(const Scene& sc) {
+  return sc.model_of<Model>();
+}
 
 // A scene's mesh and solver, in its initial state.
 template <class Model = DryModel>
@@ -315,8 +313,8 @@ TEST(Stress, MixtureExtremesKeepTheSolidFractionInsideItsBounds) {
                                   {"phi near 1", 1e-8, 1.0, 0.98}};
   for (const auto& v : variations) {
     Scene sc = stress_scene("mixture_extremes", {{"size_far", 0.02}});
-    sc.mixture.permeability = v.permeability;
-    sc.mixture.dilatancy_k1 = v.k1;
+    sc.parameters_of<MixtureModel>().permeability = v.permeability;
+    sc.parameters_of<MixtureModel>().dilatancy_k1 = v.k1;
     sc.initial.solid_fraction = v.phi;
     Case<MixtureModel> c(sc);
     double phi_min = 1, phi_max = 0, p_bed_max = 0, tan_psi_max = 0;
@@ -339,7 +337,7 @@ TEST(Stress, MixtureExtremesKeepTheSolidFractionInsideItsBounds) {
     EXPECT_TRUE(finite) << v.what;
     EXPECT_GT(p_bed_max, 0.0) << v.what;
     // the strong dilatancy does drive delta + psi towards 90 degrees
-    if (v.k1 > 10) EXPECT_GT(sc.mixture.basal_friction_angle + std::atan(tan_psi_max), 80 * deg) << v.what;
+    if (v.k1 > 10) EXPECT_GT(sc.parameters_of<MixtureModel>().basal_friction_angle + std::atan(tan_psi_max), 80 * deg) << v.what;
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "common/files.hpp"
+#include "app/simulation.hpp"
 #include "io/scene.hpp"
 #include "models/basal_laws.hpp"
 #include "test_support.hpp"
@@ -61,7 +62,7 @@ TEST(Scene, ShippedScenesParse) {
       ++terrain;
       EXPECT_TRUE(std::filesystem::exists(sc.terrain.dem) && std::filesystem::exists(sc.terrain.release)) << sc.name;
       EXPECT_EQ(sc.initial.kind, "release") << sc.name;
-      EXPECT_EQ(sc.dry.bulk_density, 200.0) << sc.name;
+      EXPECT_EQ(sc.parameters_of<DryModel>().bulk_density, 200.0) << sc.name;
       EXPECT_EQ(sc.kinetic_energy_stop, sc.name == "terrain_avafptest" ? 0.0 : 0.01) << sc.name;  // its stopCrit = 0
       EXPECT_FALSE(sc.numerics.wet_dry_reconstruction) << sc.name;
       continue;
@@ -91,7 +92,7 @@ TEST(Scene, MinimalSceneTakesTheDefaults) {
   EXPECT_EQ(sc.numerics.order, 2);
   EXPECT_EQ(sc.numerics.cfl, 0.45);
   EXPECT_EQ(sc.numerics.limiter, Limiter::barth_jespersen);
-  EXPECT_NEAR(sc.dry.basal_friction_angle, 20 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(sc.parameters_of<DryModel>().basal_friction_angle, 20 * M_PI / 180, 1e-15);
 }
 
 TEST(Scene, ErrorsNameTheFileTheKeyAndWhatWasExpected) {
@@ -139,21 +140,21 @@ TEST(Scene, BasalLawsAndTheirKeys) {
     return text;
   };
   const Scene v = read_scene(write_scene("voellmy.toml", with("basal_law = \"voellmy\"\nturbulence_coefficient = 400")));
-  EXPECT_EQ(v.dry.basal_law, basal_law_index("voellmy"));
-  EXPECT_EQ(v.dry.basal_parameters[0], 400.0);
+  EXPECT_EQ(v.parameters_of<DryModel>().basal_law, basal_law_index("voellmy"));
+  EXPECT_EQ(v.parameters_of<DryModel>().basal_parameters[0], 400.0);
   const Scene pf = read_scene(write_scene(
       "pf.toml", with("basal_law = \"pouliquen_forterre\"\nfast_friction_angle = 32\npouliquen_beta = 0.136\npouliquen_length = 0.001")));
-  EXPECT_NEAR(pf.dry.basal_parameters[0], 32 * M_PI / 180, 1e-15);  // degrees in, radians held
-  EXPECT_EQ(read_scene(write_scene("coulomb.toml", good)).dry.basal_law, 0);
+  EXPECT_NEAR(pf.parameters_of<DryModel>().basal_parameters[0], 32 * M_PI / 180, 1e-15);  // degrees in, radians held
+  EXPECT_EQ(read_scene(write_scene("coulomb.toml", good)).parameters_of<DryModel>().basal_law, 0);
   std::string laws;  // the table's names, in its order
   for (int i = 0; i < n_basal_laws; ++i) with_basal_law(i, [&]<class Law>() { laws += (laws.empty() ? "" : ", ") + std::string(Law::name); });
   EXPECT_NE(error_of(with("basal_law = \"glue\"")).find("[model] basal_law: unknown law \"glue\" (expected one of " + laws + ")"),
             std::string::npos) << error_of(with("basal_law = \"glue\""));
   // a law's parameter with a default may be left out (samosAT's constants), and its range holds
   const Scene samos = read_scene(write_scene("samos.toml", with("basal_law = \"samos_at\"\nsamos_roughness = 0.1")));
-  EXPECT_EQ(samos.dry.basal_law, basal_law_index("samos_at"));
-  EXPECT_EQ(samos.dry.basal_parameters[0], 0.222);
-  EXPECT_EQ(samos.dry.basal_parameters[2], 0.1);
+  EXPECT_EQ(samos.parameters_of<DryModel>().basal_law, basal_law_index("samos_at"));
+  EXPECT_EQ(samos.parameters_of<DryModel>().basal_parameters[0], 0.222);
+  EXPECT_EQ(samos.parameters_of<DryModel>().basal_parameters[2], 0.1);
   EXPECT_NE(error_of(with("basal_law = \"samos_at\"\nsamos_kappa = -1")).find("[model] samos_kappa"), std::string::npos);
   EXPECT_NE(error_of(with("basal_law = \"voellmy\"")).find("[model] turbulence_coefficient: missing"), std::string::npos)
       << error_of(with("basal_law = \"voellmy\""));
@@ -169,4 +170,45 @@ TEST(OutputNames, TheRunsFilesAndTheRanksPiecesAreTheScenes) {
   for (const char* f : {"dam_003.vtu", "dam_0003_p.vtu", "dam_0003_px.vtu", "dam_0003_q1.vtu", "dam_003.pvtu", "dam_0003.pvd",
                         "dam2_0003.vtu", "dams_0003.pvtu", "dam_0003_p1.pvtu", "other.pvd"})
     EXPECT_FALSE(granfv::is_scene_output(f, "dam")) << f;
+}
+
+TEST(Scene, EachModelsDeclaredKeysAreReadRefusedAndHashed) {
+  // a model's [model] keys come from its scene_keys (models/scene_keys.hpp): read with their
+  // ranges, another model's refused naming it (with the refusing model's reason where it gives
+  // one), and hashed as declared
+  auto with_model_keys = [](const std::string& scene, const std::string& keys) {
+    std::string s = scene;
+    const std::string at = "basal_friction_angle = 20.0\n";
+    return s.replace(s.find(at), at.size(), at + keys);
+  };
+  EXPECT_NE(error_of(with_model_keys(good, "permeability = 1e-8\n"))
+                .find("[model] permeability: is a parameter of the mixture model; the dry model (kind = \"dry\") takes none"),
+            std::string::npos);
+  std::string mixture = good;
+  mixture.replace(mixture.find("kind = \"dry\""), 12, "kind = \"mixture\"");
+  mixture = with_model_keys(mixture, "solid_density = 2500\nfluid_density = 1000\ncritical_solid_fraction = 0.6\n"
+                                     "permeability = 1e-8\nfluid_viscosity = 0.001\ndrag_coefficient = 50\n"
+                                     "dilatancy_k1 = 1\ndilatancy_k2 = 0.5\n");
+  mixture.replace(mixture.find("depth = 0.1"), 11, "depth = 0.1\nsolid_fraction = 0.55");
+  const Scene mx = read_scene(write_scene("mixture.toml", mixture));
+  EXPECT_EQ(mx.parameters_of<MixtureModel>().permeability, 1e-8);
+  EXPECT_NEAR(mx.parameters_of<MixtureModel>().basal_friction_angle, 20 * M_PI / 180, 1e-15);
+  EXPECT_NE(error_of(with_model_keys(mixture, "bulk_density = 2000\n"))
+                .find("[model] bulk_density: is a parameter of the dry model (its density follows from solid_density"),
+            std::string::npos);
+  EXPECT_NE(error_of(with_model_keys(mixture, "basal_law = \"voellmy\"\n"))
+                .find("[model] basal_law: is a key of the dry model; the mixture model (kind = \"mixture\") takes none"),
+            std::string::npos);
+  EXPECT_NE(error_of(mixture.replace(mixture.find("fluid_density = 1000"), 20, "fluid_density = 2600"))
+                .find("[model] fluid_density: must be below solid_density"),
+            std::string::npos);
+  // the hash: a value given as its default leaves it; a parameter set (when_set: with its name)
+  // or changed moves it
+  const Mesh mesh = test::rectangle(0, 1, 0, 1, 0.25);
+  const auto hash = [&](const std::string& text) { return scene_hash(read_scene(write_scene("hash.toml", text)), mesh); };
+  const std::uint64_t base = hash(good);
+  EXPECT_EQ(hash(with_model_keys(good, "gravity = 9.81\n")), base);
+  EXPECT_NE(hash(with_model_keys(good, "gravity = 9.8\n")), base);
+  EXPECT_NE(hash(with_model_keys(good, "bulk_density = 200\n")), base);
+  EXPECT_NE(hash(with_model_keys(good, "basal_law = \"voellmy\"\nturbulence_coefficient = 400\n")), base);
 }

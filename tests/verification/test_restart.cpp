@@ -98,7 +98,7 @@ TEST(Restart, RefusesForeignAndCorruptCheckpoints) {
   const RunSummary b1 = run_scene(short_scene(0.1), first);
   // another scene: a different friction angle
   Scene other = short_scene(0.2);
-  other.dry.basal_friction_angle *= 1.01;
+  other.parameters_of<DryModel>().basal_friction_angle *= 1.01;
   RunOptions again = first;
   again.restart = b1.checkpoint;
   try {
