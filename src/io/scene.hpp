@@ -63,9 +63,9 @@ struct Scene {
   std::string model{std::tuple_element_t<0, Models>::name};  // a name of models/registry.hpp's table
   ModelParameters parameters;  // every model's: the scene's model's from [model], the others' defaults
   template <class Model>
-  typename Model::Parameters& parameters_of() { return std::get<typename Model::Parameters>(parameters); }
+  typename Model::Parameters& parameters_of() { return std::get<model_index<Model>>(parameters); }
   template <class Model>
-  const typename Model::Parameters& parameters_of() const { return std::get<typename Model::Parameters>(parameters); }
+  const typename Model::Parameters& parameters_of() const { return std::get<model_index<Model>>(parameters); }
   // the scene's model of that type, from its parameters
   template <class Model>
   Model model_of() const { return Model(parameters_of<Model>()); }

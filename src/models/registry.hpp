@@ -4,6 +4,7 @@
 #pragma once
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -16,7 +17,8 @@ using Models = std::tuple<DryModel, MixtureModel>;
 // X(Model) for every model of the table (the explicit instantiations)
 #define GRANFV_EACH_MODEL(X) X(DryModel) X(MixtureModel)
 
-// every model's parameters, one of each (a Scene holds them: io/scene.hpp)
+// every model's parameters, one per model in the table's order (a Scene holds them: io/scene.hpp;
+// two models may share a Parameters type)
 template <class T>
 struct ParametersOf;
 template <class... M>
@@ -24,6 +26,13 @@ struct ParametersOf<std::tuple<M...>> {
   using type = std::tuple<typename M::Parameters...>;
 };
 using ModelParameters = ParametersOf<Models>::type;
+// a model's place in the table
+template <class Model>
+constexpr std::size_t model_index = []<std::size_t... I>(std::index_sequence<I...>) {
+  std::size_t at = 0;
+  ((std::is_same_v<Model, std::tuple_element_t<I, Models>> ? (at = I, 0) : 0), ...);
+  return at;
+}(std::make_index_sequence<std::tuple_size_v<Models>>{});
 
 // Calls f.template operator()<Model>() for the model of this name; false when none has it.
 template <class F>
