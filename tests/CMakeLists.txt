@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GoogleTest)
-add_executable(granfv_unit unit/test_stability.cpp unit/test_chute.cpp unit/test_mesh.cpp unit/test_model.cpp unit/test_model_properties.cpp unit/test_scene.cpp unit/test_mixture.cpp unit/test_obstacles.cpp unit/test_exact.cpp unit/test_loads.cpp unit/test_basal_laws.cpp unit/test_partition.cpp unit/test_decomposition.cpp unit/test_terrain.cpp unit/test_terrain_flow.cpp)
+add_executable(granfv_unit unit/test_stability.cpp unit/test_chute.cpp unit/test_mesh.cpp unit/test_model.cpp unit/test_model_properties.cpp unit/test_scene.cpp unit/test_mixture.cpp unit/test_obstacles.cpp unit/test_exact.cpp unit/test_loads.cpp unit/test_basal_laws.cpp unit/test_partition.cpp unit/test_decomposition.cpp unit/test_terrain.cpp unit/test_terrain_flow.cpp unit/test_boundaries.cpp)
 target_link_libraries(granfv_unit PRIVATE granfv_core GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(granfv_unit PRIVATE GRANFV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(granfv_unit PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
