@@ -20,6 +20,7 @@
 
 #include "app/run_parts.hpp"
 #include "common/bytes.hpp"
+#include "parallel/ranks.hpp"
 #include "solver/solver.hpp"
 
 namespace granfv {
@@ -102,8 +103,15 @@ class ObstacleLoads {
     }
     solver.set_budget_cells(std::move(local));
   }
-  // What a distributed rank that does not hold the mesh needs of the obstacles: their labels,
-  // their budgeted cells and crest exits (the root's, the sums and the summary stay there)
+  // Distributed: what a rank that does not hold the mesh needs of the obstacles, from the root:
+  // their labels, their budgeted cells and crest exits (the sums and the summary stay there)
+  void share_outline() {
+    if (!Ranks::distributed()) return;
+    const std::string bytes = Ranks::broadcast(Ranks::root() ? outline() : std::string(), 0);
+    if (!Ranks::root()) set_outline(bytes);
+  }
+
+ private:
   std::string outline() const {
     ByteWriter out;
     out.put(cells_);
@@ -129,6 +137,8 @@ class ObstacleLoads {
       for (std::size_t j = 0; j < at.size(); ++j) ob.crest_exits.emplace_back(at[j], edge[j]);
     }
   }
+
+ public:
 
   // the budgeted cells, in the whole mesh's numbers; whether this rank owns cell k of them
   const std::vector<int>& cells() const { return cells_; }

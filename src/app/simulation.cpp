@@ -25,6 +25,7 @@
 #include "models/registry.hpp"
 #include "app/loads.hpp"
 #include "app/run_parts.hpp"
+#include "app/run_probes.hpp"
 #include "parallel/ranks.hpp"
 
 namespace granfv {
@@ -91,7 +92,7 @@ class Run {
       std::vector<BoundaryCondition> bcs)
       : sc_(sc), opt_(opt), mesh_(mesh), chute_(sc.chute, sc.chute_x_start), model_(model), conditions_(std::move(bcs)),
         states_(mesh, chute_), loads_(states_, chute_), recorder_(states_, chute_, sc),
-        schedule_(output_schedule(sc)), hash_(hash) {}
+        schedule_(output_schedule(sc)), hash_(hash), probes_(sc, model_) {}
 
   RunSummary execute() {
     const auto wall_start = std::chrono::steady_clock::now();
@@ -105,11 +106,9 @@ class Run {
       throw InputError(sc_.file, "[model] bulk_density",
                        "missing: a terrain run's peak pressure map (ppr, rho |u|^2) needs the flow's density (expected kg/m^3, e.g. 200 for snow)");
     if (sc_.gate) on_root([&] { find_gate(); });
-    locate_probes();
-    if (dist_) {  // the obstacles the root found, to the others
-      const std::string obstacles = Ranks::broadcast(root_ ? loads_.outline() : std::string(), 0);
-      if (!root_) loads_.set_outline(obstacles);
-    }
+    on_root([&] { probes_.find(mesh_); });
+    probes_.share();
+    loads_.share_outline();
     dir_ = opt_.output_directory.empty() ? sc_.output_directory : opt_.output_directory;
     base_ = (std::filesystem::path(dir_) / sc_.name).string();
     Checkpoint restart;  // its counters (the root's reader_ holds its cells and output list)
@@ -157,7 +156,7 @@ class Run {
     start_cell_steps_ = solver_->cell_steps, start_steps_ = solver_->steps;
     if (!resumed) {
       full_stats();
-      gather_probes();
+      probes_.gather(*solver_, states_, gathered_small_);
       on_root([&] { write_diagnostics(0.0); });
       recorder_.track(0.0, dist_ ? region_->decomposition.owned.data() : nullptr);
       write_output();
@@ -529,27 +528,6 @@ class Run {
     for (std::size_t k = 0; k < own.size(); ++k) set(region_->owned_local(own[k]), &records[k * kept_width]);
   }
 
-  // the probes' cells in the whole mesh (distributed: the root's, sent to every rank)
-  void locate_probes() {
-    on_root([&] {
-      for (const auto& p : sc_.probes) {
-        const int c = locate(mesh_, p.x, p.y);
-        if (c < 0) {
-          std::ostringstream s;
-          s << "probe \"" << p.name << "\" at (" << p.x << ", " << p.y << ") lies outside the mesh " << sc_.mesh_file;
-          throw InputError(sc_.file, "[output] probes", s.str());
-        }
-        probe_cells_.push_back(c);
-      }
-    });
-    if (!dist_ || sc_.probes.empty()) return;
-    ByteWriter out;
-    out.put(probe_cells_);
-    const std::string cells = Ranks::broadcast(root_ ? out.bytes() : std::string(), 0);
-    ByteReader in(cells);
-    in.get(probe_cells_);
-  }
-
   // Diagnostics and probes: whole rows, one write each (a killed run or a full disk leaves whole rows).
   void open_series(bool append) {
     diag_ = RowFile(base_ + "_diagnostics.csv", append);
@@ -558,17 +536,7 @@ class Run {
       loads_file_ = RowFile(base_ + "_loads.csv", append);
       if (!append) loads_file_.write(loads_.header());
     }
-    if (!sc_.probes.empty()) {
-      probes_ = RowFile(base_ + "_probes.csv", append);
-      if (!append) {
-        std::string header = "t";
-        for (const auto& p : sc_.probes) {
-          header += "," + p.name + "_h," + p.name + "_u," + p.name + "_v";
-          for (const char* f : Model::output_names) header += "," + p.name + "_" + f;
-        }
-        probes_.write(header + "\n");
-      }
-    }
+    probes_.open(base_, append);
     clock_start_ = std::chrono::steady_clock::now();
   }
 
@@ -721,7 +689,7 @@ class Run {
       mine.insert(mine.end(), {static_cast<double>(owned_blocks_[k]), st.mass, st.solid, st.ke, st.vmax, st.front});
     }
     mine[0] = static_cast<double>(owned_blocks_.size());
-    pack_probes(mine);
+    probes_.pack(*solver_, states_, mine);
     mine[1] = static_cast<double>(mine.size());
     if (!loads_.empty()) pack_load_terms(dt, mine);
     mine[2] = static_cast<double>(mine.size());
@@ -735,14 +703,14 @@ class Run {
     block_stats_.clear();
     if (!root_) return;
     std::vector<std::pair<int, Stats>> merged;
-    probe_gathered_.assign(probe_cells_.size() * probe_width, 0.0);
+    probes_.start_unpack();
     start_load_terms();
     for (int r = 0; r < Ranks::size(); ++r) {
       const double* part = gathered_small_.begin(r);
       const double* blocks_end = part + 3 + 6 * static_cast<std::size_t>(part[0]);
       for (const double* in = part + 3; in < blocks_end; in += 6)
         merged.push_back({static_cast<int>(in[0]), Stats{in[1], in[2], in[3], in[4], in[5]}});
-      unpack_probes(blocks_end, part + static_cast<std::size_t>(part[1]));
+      probes_.unpack(blocks_end, part + static_cast<std::size_t>(part[1]));
       if (!loads_.empty()) unpack_load_terms(part + static_cast<std::size_t>(part[1]), part + static_cast<std::size_t>(part[2]));
     }
     std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -959,9 +927,10 @@ class Run {
   };
   Totals totals(bool settle = false) {
     Totals t;
-    t.probe_peaks.resize(2 * probe_cells_.size());
+    const std::vector<int>& probe_cells = probes_.cells();
+    t.probe_peaks.resize(2 * probe_cells.size());
     std::vector<std::pair<int, int>> probes;  // (cell, probe), by cell
-    for (std::size_t p = 0; p < probe_cells_.size(); ++p) probes.push_back({probe_cells_[p], static_cast<int>(p)});
+    for (std::size_t p = 0; p < probe_cells.size(); ++p) probes.push_back({probe_cells[p], static_cast<int>(p)});
     std::sort(probes.begin(), probes.end());
     auto probe = probes.begin();
     if (settle && (!dist_ || root_)) t.depth.resize(mesh_.n_cells), t.resting.resize(mesh_.n_cells);
@@ -1115,52 +1084,6 @@ class Run {
     });
   }
 
-  // A probe's h, u, v and the model's outputs: the solver's, or in a distributed run the ones
-  // its cell's owner sent (gather_probes).
-  static constexpr int probe_width = 3 + Model::n_outputs;
-  void probe_values(std::size_t k, double* out) const {
-    if (dist_) {
-      std::copy_n(&probe_gathered_[k * probe_width], probe_width, out);
-      return;
-    }
-    const int c = probe_cells_[k];
-    double P[Model::n_prim];
-    solver_->primitive(c, P);
-    out[0] = P[0], out[1] = P[1], out[2] = P[2];
-    if constexpr (Model::n_outputs > 0) model_.outputs(P, solver_->slope(c), out + 3);
-  }
-  // Distributed: the probes' values from their cells' owners on the root (at the start; after
-  // a step, they come with the step's records)
-  void gather_probes() {
-    if (!dist_ || probe_cells_.empty()) return;
-    std::vector<double> mine;
-    pack_probes(mine);
-    Ranks::gather(mine, gathered_small_);
-    if (!root_) return;
-    probe_gathered_.assign(probe_cells_.size() * probe_width, 0.0);
-    unpack_probes(gathered_small_.values.data(), gathered_small_.values.data() + gathered_small_.values.size());
-  }
-  // records of 1 + probe_width: the probe's position, its values
-  void pack_probes(std::vector<double>& mine) const {
-    for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
-      const int c = states_.local(probe_cells_[k]);
-      if (c < 0) continue;  // another rank's
-      double P[Model::n_prim];
-      solver_->primitive(c, P);
-      mine.push_back(static_cast<double>(k));
-      mine.insert(mine.end(), {P[0], P[1], P[2]});
-      if constexpr (Model::n_outputs > 0) {
-        double o[Model::n_outputs];
-        model_.outputs(P, solver_->slope(c), o);
-        mine.insert(mine.end(), o, o + Model::n_outputs);
-      }
-    }
-  }
-  void unpack_probes(const double* in, const double* end) {
-    for (; in < end; in += 1 + probe_width)
-      std::copy_n(in + 1, probe_width, &probe_gathered_[static_cast<std::size_t>(in[0]) * probe_width]);
-  }
-
   void write_diagnostics(double dt) {
     writing_ = true;
     const Stats st = step_stats_;
@@ -1172,19 +1095,7 @@ class Run {
          << (std::isfinite(st.front) ? st.front : 0.0) << "," << active << "," << wall << "\n";
     diag_.write(line.str());
     if (loads_file_.is_open() && dt > 0.0) loads_file_.write(loads_.row(solver_->time, dt));
-    if (probes_.is_open()) {
-      std::ostringstream p;
-      p.precision(10);
-      p << solver_->time;
-      for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
-        double values[probe_width];
-        probe_values(k, values);
-        p << "," << values[0] << "," << values[1] << "," << values[2];
-        for (int j = 0; j < Model::n_outputs; ++j) p << "," << values[3 + j];
-      }
-      p << "\n";
-      probes_.write(p.str());
-    }
+    probes_.write_row(*solver_, solver_->time);
     writing_ = false;
   }
 
@@ -1205,12 +1116,12 @@ class Run {
   std::vector<int> restart_weights_;          // its blocks' material_weights (the root's)
   std::vector<double> schedule_;
   std::uint64_t hash_;
-  std::vector<int> probe_cells_;
+  RunProbes<Model> probes_;
   std::string dir_, base_;
   std::unique_ptr<PvdWriter> pvd_;
   OutputLock lock_;
   bool writing_ = false;  // a write is under way (or failed)
-  RowFile diag_, probes_, loads_file_;
+  RowFile diag_, loads_file_;
   std::chrono::steady_clock::time_point clock_start_;
   RunSummary sum_;
   Stats step_stats_;
@@ -1230,7 +1141,6 @@ class Run {
   static constexpr double repartition_cell_steps = 6.0;
   double imbalance_cost_ = 0;
   double busiest_active_steps_ = 0, owned_active_steps_ = 0;  // summed over the steps: the busiest rank's, all
-  std::vector<double> probe_gathered_;      // the root's: per probe, probe_width values
   std::vector<int> owned_blocks_;
   std::vector<double> agreed_;              // agree_on_step's reduction
   std::vector<int> record_counts_;          // each rank's step records' size (agree_on_step)
