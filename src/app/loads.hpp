@@ -184,9 +184,48 @@ class ObstacleLoads {
   }
   // the depth that left budgeted cell k's crest through its local edge i this step
   double exit_term(std::size_t k, int i) const { return s_.model().depth(solver_->budget()[at_[k]].edge_in[i]); }
-  // The terms of every budgeted cell (term_width each) and crest exit, to sum.
-  std::vector<double>& terms() { return terms_; }
-  std::vector<double>& exit_terms() { return exit_terms_; }
+  // After an accepted step, in a serial run or a distributed one: the root sums the terms that
+  // came with the step's records (pack_terms, unpack_terms), the other ranks keep none.
+  void record_step(double step_length, double time) {
+    if (!Ranks::distributed()) return record(step_length, time);
+    if (Ranks::root()) sum_terms(time);
+  }
+  // Distributed: this rank's owned budgeted cells' terms and crest exits for the root, in
+  // records of 1 + term_width: the cell's position and its terms, or -1 - exit and its depth
+  void pack_terms(double step_length, std::vector<double>& mine) const {
+    constexpr int W = term_width;
+    for (std::size_t k = 0; k < cells_.size(); ++k) {
+      if (!owns(k)) continue;
+      mine.push_back(static_cast<double>(k));
+      mine.resize(mine.size() + W);
+      cell_terms(k, step_length, &mine[mine.size() - W]);
+    }
+    std::size_t n_exits = 0;  // the crest exits, obstacle by obstacle (exit_terms_' order)
+    for (const auto& ob : obstacles_)
+      for (const auto& [k, i] : ob.crest_exits) {
+        if (owns(k)) {
+          mine.push_back(-1.0 - static_cast<double>(n_exits));
+          mine.push_back(exit_term(k, i));
+          mine.resize(mine.size() + W - 1, 0.0);
+        }
+        ++n_exits;
+      }
+  }
+  // the root's: every rank's records, after start_unpack
+  void start_unpack() {
+    std::size_t n_exits = 0;
+    for (const auto& ob : obstacles_) n_exits += ob.crest_exits.size();
+    terms_.assign(term_width * cells_.size(), 0.0);
+    exit_terms_.assign(n_exits, 0.0);
+  }
+  void unpack_terms(const double* in, const double* end) {
+    constexpr int W = term_width;
+    for (; in < end; in += 1 + W) {
+      const long at = static_cast<long>(in[0]);
+      if (at >= 0) std::copy_n(in + 1, W, &terms_[W * at]);
+      else exit_terms_[-1 - at] = in[1];
+    }
+  }
   void sum_terms(double time) {
     std::size_t exit = 0;
     for (Obstacle& ob : obstacles_) {

@@ -196,7 +196,7 @@ class Run {
             write_checkpoint_file(next);
         }
         auto t2 = std::chrono::steady_clock::now();
-        if (!loads_.empty()) record_loads(dt);
+        if (!loads_.empty()) loads_.record_step(dt, solver_->time);
         on_root([&] { write_diagnostics(dt); });
         auto t3 = std::chrono::steady_clock::now();
         sum_.check_seconds += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
@@ -680,7 +680,7 @@ class Run {
 
   // Distributed: this rank's records of a step for the root, in gather_send_: the counts of its
   // three parts, then its owned blocks' sums (the diagnostics), its owned probes' values and its
-  // owned budgeted cells' load terms and crest exits (record_loads).
+  // owned budgeted cells' load terms and crest exits (ObstacleLoads::pack_terms).
   void pack_step_records(double dt) {
     std::vector<double>& mine = gather_send_;
     mine.assign(3, 0.0);
@@ -691,7 +691,7 @@ class Run {
     mine[0] = static_cast<double>(owned_blocks_.size());
     probes_.pack(*solver_, states_, mine);
     mine[1] = static_cast<double>(mine.size());
-    if (!loads_.empty()) pack_load_terms(dt, mine);
+    if (!loads_.empty()) loads_.pack_terms(dt, mine);
     mine[2] = static_cast<double>(mine.size());
   }
 
@@ -704,61 +704,17 @@ class Run {
     if (!root_) return;
     std::vector<std::pair<int, Stats>> merged;
     probes_.start_unpack();
-    start_load_terms();
+    loads_.start_unpack();
     for (int r = 0; r < Ranks::size(); ++r) {
       const double* part = gathered_small_.begin(r);
       const double* blocks_end = part + 3 + 6 * static_cast<std::size_t>(part[0]);
       for (const double* in = part + 3; in < blocks_end; in += 6)
         merged.push_back({static_cast<int>(in[0]), Stats{in[1], in[2], in[3], in[4], in[5]}});
       probes_.unpack(blocks_end, part + static_cast<std::size_t>(part[1]));
-      if (!loads_.empty()) unpack_load_terms(part + static_cast<std::size_t>(part[1]), part + static_cast<std::size_t>(part[2]));
+      if (!loads_.empty()) loads_.unpack_terms(part + static_cast<std::size_t>(part[1]), part + static_cast<std::size_t>(part[2]));
     }
     std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [block, st] : merged) block_stats_.push_back(st);
-  }
-
-  // The obstacles' loads after a step. Distributed: each rank's owned budgeted cells' terms and
-  // crest exits (pack_load_terms, gathered with the step's records), summed on the root in the
-  // serial order (ObstacleLoads::sum_terms).
-  void record_loads(double dt) {
-    if (!dist_) return loads_.record(dt, solver_->time);
-    if (root_) loads_.sum_terms(solver_->time);
-  }
-  // records of 1 + W: the cell's position, its terms; -1 - exit, its depth
-  void pack_load_terms(double dt, std::vector<double>& mine) const {
-    constexpr int W = ObstacleLoads<Model>::term_width;
-    for (std::size_t k = 0; k < loads_.cells().size(); ++k) {
-      if (!loads_.owns(k)) continue;
-      mine.push_back(static_cast<double>(k));
-      mine.resize(mine.size() + W);
-      loads_.cell_terms(k, dt, &mine[mine.size() - W]);
-    }
-    std::size_t n_exits = 0;  // the crest exits, obstacle by obstacle (ObstacleLoads::exit_terms' order)
-    for (const auto& ob : loads_.obstacles())
-      for (const auto& [k, i] : ob.crest_exits) {
-        if (loads_.owns(k)) {
-          mine.push_back(-1.0 - static_cast<double>(n_exits));
-          mine.push_back(loads_.exit_term(k, i));
-          mine.resize(mine.size() + W - 1, 0.0);
-        }
-        ++n_exits;
-      }
-  }
-  void start_load_terms() {
-    std::size_t n_exits = 0;
-    for (const auto& ob : loads_.obstacles()) n_exits += ob.crest_exits.size();
-    loads_.terms().assign(ObstacleLoads<Model>::term_width * loads_.cells().size(), 0.0);
-    loads_.exit_terms().assign(n_exits, 0.0);
-  }
-  void unpack_load_terms(const double* in, const double* end) {
-    constexpr int W = ObstacleLoads<Model>::term_width;
-    std::vector<double>& terms = loads_.terms();
-    std::vector<double>& exits = loads_.exit_terms();
-    for (; in < end; in += 1 + W) {
-      const long at = static_cast<long>(in[0]);
-      if (at >= 0) std::copy_n(in + 1, W, &terms[W * at]);
-      else exits[-1 - at] = in[1];
-    }
   }
 
   // Distributed: the root partitions the blocks (by these weights, empty: by their cells; with
