@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include "app/simulation.hpp"
@@ -59,6 +60,26 @@ std::vector<BoundaryCondition> boundary_conditions(const Scene& sc, const Mesh& 
     bcs.push_back(bc);
   }
   return bcs;
+}
+
+std::vector<int> gate_edges(const Scene& sc, const Mesh& mesh) {
+  const double tolerance = 1e-9 * std::max(1.0, std::abs(sc.gate_x));
+  std::vector<int> edges;
+  for (int e = 0; e < mesh.n_edges; ++e) {
+    const auto [a, b] = mesh.edge_nodes[e];
+    if (!mesh.is_boundary(e) && std::abs(mesh.node_x[a] - sc.gate_x) <= tolerance &&
+        std::abs(mesh.node_x[b] - sc.gate_x) <= tolerance)
+      edges.push_back(e);
+  }
+  return edges;
+}
+
+void check_gate(const Scene& sc, const Mesh& mesh) {
+  if (!gate_edges(sc, mesh).empty()) return;
+  std::ostringstream s;
+  s << "no interior edge of the mesh " << sc.mesh_file << " lies on x = " << sc.gate_x
+    << " (expected the x of a line of mesh nodes across the flow, e.g. 0 for geo/flume_strip.geo)";
+  throw InputError(sc.file, "[gate] x", s.str());
 }
 
 std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {

@@ -105,7 +105,7 @@ class Run {
     if (sc_.site && !(model_.force_density() > 0.0))
       throw InputError(sc_.file, "[model] bulk_density",
                        "missing: a terrain run's peak pressure map (ppr, rho |u|^2) needs the flow's density (expected kg/m^3, e.g. 200 for snow)");
-    if (sc_.gate) on_root([&] { find_gate(); });
+    if (sc_.gate) on_root([&] { check_gate(sc_, mesh_); });
     on_root([&] { probes_.find(mesh_); });
     probes_.share();
     loads_.share_outline();
@@ -416,27 +416,6 @@ class Run {
     }
   }
 
-  // [gate]: the interior edges of a mesh whose two nodes lie on x = gate_x
-  std::vector<int> gate_edges(const Mesh& mesh) const {
-    const double tolerance = 1e-9 * std::max(1.0, std::abs(sc_.gate_x));
-    std::vector<int> edges;
-    for (int e = 0; e < mesh.n_edges; ++e) {
-      const auto [a, b] = mesh.edge_nodes[e];
-      if (!mesh.is_boundary(e) && std::abs(mesh.node_x[a] - sc_.gate_x) <= tolerance &&
-          std::abs(mesh.node_x[b] - sc_.gate_x) <= tolerance)
-        edges.push_back(e);
-    }
-    return edges;
-  }
-  // the gate on the whole mesh (the root's, distributed)
-  void find_gate() const {
-    if (!gate_edges(mesh_).empty()) return;
-    std::ostringstream s;
-    s << "no interior edge of the mesh " << sc_.mesh_file << " lies on x = " << sc_.gate_x
-      << " (expected the x of a line of mesh nodes across the flow, e.g. 0 for geo/flume_strip.geo)";
-    throw InputError(sc_.file, "[gate] x", s.str());
-  }
-
   // The solver on `mesh` (the whole mesh, or a rank's region: take_region), and what reads it:
   // the cells' states, the loads' budgets, the gate (its edges in the solver's mesh: a region's
   // are the whole mesh's inside it, in their order).
@@ -446,7 +425,7 @@ class Run {
     states_.attach(*solver_, region);
     loads_.attach(*solver_, region);
     recorder_.attach(solver_->n_cells());
-    if (sc_.gate) solver_->set_gate(gate_edges(mesh), sc_.gate_opening_time);
+    if (sc_.gate) solver_->set_gate(gate_edges(sc_, mesh), sc_.gate_opening_time);
   }
 
   // The initial state's mass (distributed: the root's sum, every rank's)

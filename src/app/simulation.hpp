@@ -68,6 +68,10 @@ void read_scene_site(Scene& scene);
 Mesh load_scene_mesh(const Scene& scene);
 // The scene's boundary condition for each of the mesh's boundary names (InputError if unmapped).
 std::vector<BoundaryCondition> boundary_conditions(const Scene& scene, const Mesh& mesh);
+// [gate]: the interior edges of the mesh on the line x = gate_x (Solver::set_gate); check_gate
+// throws an InputError naming [gate] x where there are none
+std::vector<int> gate_edges(const Scene& scene, const Mesh& mesh);
+void check_gate(const Scene& scene, const Mesh& mesh);
 
 // Cell average of f(x, y) over cell c by the midpoint rule on a 4x4 subdivision (16 points).
 template <class F>
