@@ -38,6 +38,10 @@ add_test(NAME full_disk COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile/full_disk.sh
          ${GRANFV_MPI})
 set_tests_properties(full_disk PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# docs/extending.md's table of the [model] keys against the declarations (granfv keys)
+add_test(NAME keys_table COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/keys_table.sh $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
+set_tests_properties(keys_table PROPERTIES LABELS unit)
+
 # The code's shape: file, function and class sizes, model names, layers, citations against
 # docs/extending.md's table of exceptions (tools/structure)
 add_test(NAME structure COMMAND ${CMAKE_SOURCE_DIR}/tools/structure)

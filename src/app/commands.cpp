@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -15,6 +16,7 @@
 #include "mesh/gmsh_io.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/partition.hpp"
+#include "models/basal_laws.hpp"
 #include "models/registry.hpp"
 #include "parallel/ranks.hpp"
 #include "solver/solver.hpp"
@@ -296,6 +298,46 @@ int command_verify_list() {
   return 0;
 }
 
+
+int command_keys() {
+  // a range as the scene's messages write it, in the unit's terms
+  auto range = [](double low, double high, bool open_high) {
+    std::ostringstream r;
+    r << "[" << low << ", ";
+    if (std::isinf(high)) r << "inf)";
+    else r << high << (open_high ? ")" : "]");
+    return r.str();
+  };
+  std::printf("| kind | key | unit | range | default | hashed |\n|---|---|---|---|---|---|\n");
+  for (const auto& name : model_name_list())
+    with_model(name, [&]<class Model>() {
+      const typename Model::Parameters defaults{};
+      for (const auto& k : Model::scene_keys) {
+        const bool degrees = std::string(k.unit) == " degrees";
+        std::ostringstream fallback;
+        if (k.required) fallback << "required";
+        else if (k.field && !(defaults.*k.field >= k.low)) fallback << "none";  // absent: not given
+        else if (k.field) fallback << defaults.*k.field / (degrees ? M_PI / 180 : 1.0);
+        else fallback << k.low;
+        const std::string unit = std::string(k.unit).empty() ? "" : std::string(k.unit).substr(1);
+        std::printf("| %s | `%s` | %s | %s | %s | %s |\n", Model::name, k.key, unit.c_str(),
+                    range(k.low, k.high, k.open_high).c_str(), fallback.str().c_str(),
+                    !k.field ? "no" : k.hash == KeyHash::always ? "always" : "where set");
+      }
+    });
+  for (int i = 0; i < n_basal_laws; ++i)
+    with_basal_law(i, [&]<class Law>() {
+      for (const auto& p : Law::parameters) {
+        std::ostringstream fallback;
+        if (std::isnan(p.default_value)) fallback << "required";
+        else fallback << p.default_value;
+        std::printf("| basal_law = \"%s\" | `%s` | %s | %s | %s | with the law |\n", Law::name, p.key,
+                    std::string(p.unit).substr(std::string(p.unit).empty() ? 0 : 1).c_str(),
+                    range(p.low, p.high, false).c_str(), fallback.str().c_str());
+      }
+    });
+  return 0;
+}
 
 void print_run_report(const Scene& scene, const RunSummary& s, bool gather_output) {
   const double ns = 1e9 * s.solver_seconds / static_cast<double>(s.cell_steps);

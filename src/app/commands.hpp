@@ -27,6 +27,9 @@ int command_consistency(const std::string& model, double size, const std::string
 int command_release(const std::string& variant, const std::string& limiter);
 int command_stability(const std::string& scene_path, const std::vector<double>& depths, double slope_degrees);
 int command_verify_list();
+// granfv keys: every model's [model] keys and every basal law's, as they declare them, as a
+// Markdown table (docs/extending.md carries it)
+int command_keys();
 
 // What granfv run prints at the end of a run (the root's).
 void print_run_report(const Scene& scene, const RunSummary& s, bool gather_output);

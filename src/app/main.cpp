@@ -11,6 +11,7 @@
 //   granfv verify consistency [--model dry|mixture] [--size H] [--variant NAME] [--limiter L] [--csv]
 //   granfv verify release [--variant NAME] [--limiter L]
 //   granfv stability SCENE.toml --depth H [--depth H2 ...] --slope DEG
+//   granfv keys   (every model's and basal law's [model] keys)
 // Exit codes: 0 success, 2 bad input, 3 the run broke down, 130 interrupted (SIGINT, SIGTERM, SIGUSR1).
 #include <CLI/CLI.hpp>
 
@@ -100,7 +101,7 @@ struct CommandLine {
   MeshLimits limits;
   int threads = 0;
   CLI::App *mesh = nullptr, *worker = nullptr, *partition = nullptr, *stability = nullptr, *info = nullptr, *run = nullptr,
-           *sweep = nullptr, *bench = nullptr, *aimec = nullptr, *terrain = nullptr, *verify = nullptr;
+           *sweep = nullptr, *bench = nullptr, *aimec = nullptr, *terrain = nullptr, *verify = nullptr, *keys = nullptr;
   // mesh
   std::string geo, msh;
   std::vector<std::string> setnumber;
@@ -149,6 +150,7 @@ struct CommandLine {
     add_aimec();
     add_terrain();
     add_verify();
+    keys = app.add_subcommand("keys", "every model's [model] keys and every basal law's, as a Markdown table");
   }
   void add_meshing_options(CLI::App* sub) {
     sub->add_flag("--trust-geo", trust_geo, "let the .geo run commands and read or write any file (off: refused)");
@@ -335,6 +337,7 @@ int CommandLine::execute() {
                           verify_cells);
   }
   if (*bench) return command_bench(bench_model_name, bench_cells, bench_steps, bench_order, bench_limiter, bench_json);
+  if (*keys) return command_keys();
   if (*run) return execute_run();
   return 0;
 }
