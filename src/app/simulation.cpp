@@ -586,13 +586,7 @@ class Run {
     }
     if (dist_) gather_step_records();
     step_stats_ = Stats{};
-    for (const Stats& st : block_stats_) {
-      step_stats_.mass += st.mass;
-      step_stats_.solid += st.solid;
-      step_stats_.ke += st.ke;
-      step_stats_.vmax = std::max(step_stats_.vmax, st.vmax);
-      step_stats_.front = std::max(step_stats_.front, st.front);
-    }
+    for (const Stats& st : block_stats_) step_stats_.absorb(st);  // in block order
     // the running peaks once the step has passed its checks: where the step changed the state
     // (distributed: the owner tracks)
     const std::vector<int>& cells = solver_->active_cell_list();
@@ -829,6 +823,11 @@ class Run {
   }
   struct Stats {
     double mass = 0, solid = 0, ke = 0, vmax = 0, front = -INFINITY;
+    // another block's sums after this one's
+    void absorb(const Stats& o) {
+      mass += o.mass, solid += o.solid, ke += o.ke;
+      vmax = std::max(vmax, o.vmax), front = std::max(front, o.front);
+    }
   };
   std::vector<Stats> block_stats_;
   // cell l of mesh m with its first conserved quantity, its transported one (or the first) and primitives
