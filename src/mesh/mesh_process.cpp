@@ -156,6 +156,34 @@ RawMesh parse_raw_mesh(const std::string& data, const std::string& source) {
   return raw;
 }
 
+namespace {
+
+// The InputError of a mesh worker that ended without a mesh: its own message where it gave one
+// (exit code 2), else its signal or exit code with gmsh's error lines from its log
+[[noreturn]] void throw_worker_failure(const std::string& geo, int status, const std::string& log) {
+  std::string message = read_text(log, 4000);
+  const std::string prefix = "granfv: error: ";
+  const std::size_t at = message.rfind(prefix);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && at != std::string::npos) {
+    message = message.substr(at + prefix.size());
+    while (!message.empty() && message.back() == '\n') message.pop_back();
+    throw InputError(message);
+  }
+  std::ostringstream s;
+  if (WIFSIGNALED(status)) s << "gmsh died with signal " << WTERMSIG(status) << " (" << ::strsignal(WTERMSIG(status)) << ") while meshing it";
+  else s << "the mesh worker failed with exit code " << WEXITSTATUS(status);
+  // gmsh's own error lines say why (an error inside gmsh's threads aborts it)
+  std::istringstream lines(message);
+  std::string line, errors;
+  while (std::getline(lines, line))
+    if (line.rfind("Error", 0) == 0) errors += (errors.empty() ? "" : "; ") + line.substr(line.find(':') == std::string::npos ? 0 : line.find(':') + 2);
+  if (!errors.empty()) s << ": gmsh says: " << errors;
+  else if (!message.empty()) s << ": " << message.substr(0, 500);
+  throw InputError(geo, "", s.str());
+}
+
+}  // namespace
+
 RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameters, const std::string& msh_tmp,
                           double msh_version) {
   const TempDirectory tmp;
@@ -217,25 +245,7 @@ RawMesh mesh_geo_in_child(const std::string& geo, const GeoParameters& parameter
       throw InputError(geo, "", "gmsh ended without a mesh (an Exit in the .geo?)");
     return read_raw_mesh(result, geo);
   }
-  std::string message = read_text(log, 4000);
-  const std::string prefix = "granfv: error: ";
-  const std::size_t at = message.rfind(prefix);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && at != std::string::npos) {
-    message = message.substr(at + prefix.size());
-    while (!message.empty() && message.back() == '\n') message.pop_back();
-    throw InputError(message);
-  }
-  std::ostringstream s;
-  if (WIFSIGNALED(status)) s << "gmsh died with signal " << WTERMSIG(status) << " (" << ::strsignal(WTERMSIG(status)) << ") while meshing it";
-  else s << "the mesh worker failed with exit code " << WEXITSTATUS(status);
-  // gmsh's own error lines say why (an error inside gmsh's threads aborts it)
-  std::istringstream lines(message);
-  std::string line, errors;
-  while (std::getline(lines, line))
-    if (line.rfind("Error", 0) == 0) errors += (errors.empty() ? "" : "; ") + line.substr(line.find(':') == std::string::npos ? 0 : line.find(':') + 2);
-  if (!errors.empty()) s << ": gmsh says: " << errors;
-  else if (!message.empty()) s << ": " << message.substr(0, 500);
-  throw InputError(geo, "", s.str());
+  throw_worker_failure(geo, status, log);
 }
 
 }  // namespace granfv
