@@ -65,6 +65,38 @@ void cell_average(const Mesh& m, int c, F f, double* average) {
   }
 }
 
+// The weak error of each conserved component (over the smooth test functions) and its cell-wise
+// relative L1 error over the interior cells, of the operator R against the exact one, into r
+void measure_errors(const Mesh& m, int NC, const std::vector<double>& R, const std::vector<double>& exact,
+                    ConsistencyResult& r) {
+  const int n = m.n_cells;
+  for (int v = 0; v < NC; ++v) {
+    double worst = 0.0, err = 0.0, norm = 0.0;
+    for (int k = 0; k < n_tests; ++k) {
+      double e = 0.0, s = 0.0;
+      for (int c = 0; c < n; ++c) {
+        const double psi = test_function(k, m.centroid_x[c], m.centroid_y[c]) * m.area[c];
+        const std::size_t i = static_cast<std::size_t>(v) * n + c;
+        e += (R[i] - exact[i]) * psi;
+        s += std::abs(exact[i] * psi);
+      }
+      worst = std::max(worst, std::abs(e) / s);
+    }
+    int interior = 0;
+    for (int c = 0; c < n; ++c) {
+      const double x = m.centroid_x[c], y = m.centroid_y[c];
+      if (x <= bx0 || x >= bx1 || y <= by0 || y >= by1) continue;
+      const std::size_t i = static_cast<std::size_t>(v) * n + c;
+      err += std::abs(R[i] - exact[i]) * m.area[c];
+      norm += std::abs(exact[i]) * m.area[c];
+      ++interior;
+    }
+    r.interior_cells = interior;
+    r.weak.push_back(worst);
+    r.pointwise.push_back(err / norm);
+  }
+}
+
 template <class Model>
 ConsistencyResult check(const Model& model, const std::string& name, double size, const SchemeOptions& options) {
   constexpr int NC = Model::n_cons, NP = Model::n_prim;
@@ -124,31 +156,7 @@ ConsistencyResult check(const Model& model, const std::string& name, double size
   r.model = name;
   r.size = size;
   r.cells = n;
-  for (int v = 0; v < NC; ++v) {
-    double worst = 0.0, err = 0.0, norm = 0.0;
-    for (int k = 0; k < n_tests; ++k) {
-      double e = 0.0, s = 0.0;
-      for (int c = 0; c < n; ++c) {
-        const double psi = test_function(k, m.centroid_x[c], m.centroid_y[c]) * m.area[c];
-        const std::size_t i = static_cast<std::size_t>(v) * n + c;
-        e += (R[i] - exact[i]) * psi;
-        s += std::abs(exact[i] * psi);
-      }
-      worst = std::max(worst, std::abs(e) / s);
-    }
-    int interior = 0;
-    for (int c = 0; c < n; ++c) {
-      const double x = m.centroid_x[c], y = m.centroid_y[c];
-      if (x <= bx0 || x >= bx1 || y <= by0 || y >= by1) continue;
-      const std::size_t i = static_cast<std::size_t>(v) * n + c;
-      err += std::abs(R[i] - exact[i]) * m.area[c];
-      norm += std::abs(exact[i]) * m.area[c];
-      ++interior;
-    }
-    r.interior_cells = interior;
-    r.weak.push_back(worst);
-    r.pointwise.push_back(err / norm);
-  }
+  measure_errors(m, NC, R, exact, r);
   return r;
 }
 
