@@ -304,6 +304,43 @@ const std::vector<Variant>& variants() {
 
 const Variant& find_variant(const std::string& name) { return find_named(variants(), name, "variant"); }
 
+namespace {
+
+// The relative L1, L2 and Linf errors of the cells' depths against the exact averages h, into r
+void depth_errors(const Mesh& m, const double* depth, const std::vector<double>& h, CaseResult& r) {
+  double err = 0, norm = 0, err2 = 0, norm2 = 0, emax = 0, hmax = 0;
+  for (int c = 0; c < m.n_cells; ++c) {
+    const double e = std::abs(depth[c] - h[c]);
+    err += e * m.area[c];
+    norm += std::abs(h[c]) * m.area[c];
+    err2 += e * e * m.area[c];
+    norm2 += h[c] * h[c] * m.area[c];
+    emax = std::max(emax, e);
+    hmax = std::max(hmax, std::abs(h[c]));
+  }
+  r.l1 = err / norm;
+  r.l2 = std::sqrt(err2 / norm2);
+  r.linf = emax / hmax;
+}
+
+// Each cell's depth and velocity beside the exact ones, as CSV (granfv verify --cells-out)
+void write_cells(const std::string& path, const Mesh& m, const Solver<DryModel>& solver, const std::vector<double>& h,
+                 const std::vector<double>& hu, const std::vector<double>& hv) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw InputError(path, "", "cannot write the cells file");
+  std::fprintf(f, "x,y,h,h_exact,u,v,u_exact,v_exact\n");
+  for (int c = 0; c < m.n_cells; ++c) {
+    double P[3];
+    solver.primitive(c, P);
+    const double ue = h[c] > 0 ? hu[c] / h[c] : 0.0, ve = h[c] > 0 ? hv[c] / h[c] : 0.0;
+    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", m.centroid_x[c], m.centroid_y[c], solver.cons(0)[c], h[c],
+                 P[1], P[2], ue, ve);
+  }
+  std::fclose(f);
+}
+
+}  // namespace
+
 CaseResult run_case(const std::string& name, double size, const SchemeOptions& options, const std::string& cells_csv) {
   Setup s = make_setup(name, size);
   const Mesh& m = s.mesh;
@@ -365,32 +402,8 @@ CaseResult run_case(const std::string& name, double size, const SchemeOptions& o
   r.mass_change = (mass() + solver.boundary_outflow - mass0) / mass0;
 
   exact_averages(m, s.exact, solver.time, h, hu, hv);
-  double err = 0, norm = 0, err2 = 0, norm2 = 0, emax = 0, hmax = 0;
-  for (int c = 0; c < m.n_cells; ++c) {
-    const double e = std::abs(solver.cons(0)[c] - h[c]);
-    err += e * m.area[c];
-    norm += std::abs(h[c]) * m.area[c];
-    err2 += e * e * m.area[c];
-    norm2 += h[c] * h[c] * m.area[c];
-    emax = std::max(emax, e);
-    hmax = std::max(hmax, std::abs(h[c]));
-  }
-  r.l1 = err / norm;
-  r.l2 = std::sqrt(err2 / norm2);
-  if (!cells_csv.empty()) {
-    FILE* f = std::fopen(cells_csv.c_str(), "w");
-    if (!f) throw InputError(cells_csv, "", "cannot write the cells file");
-    std::fprintf(f, "x,y,h,h_exact,u,v,u_exact,v_exact\n");
-    for (int c = 0; c < m.n_cells; ++c) {
-      double P[3];
-      solver.primitive(c, P);
-      const double ue = h[c] > 0 ? hu[c] / h[c] : 0.0, ve = h[c] > 0 ? hv[c] / h[c] : 0.0;
-      std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", m.centroid_x[c], m.centroid_y[c], solver.cons(0)[c], h[c],
-                   P[1], P[2], ue, ve);
-    }
-    std::fclose(f);
-  }
-  r.linf = emax / hmax;
+  depth_errors(m, solver.cons(0), h, r);
+  if (!cells_csv.empty()) write_cells(cells_csv, m, solver, h, hu, hv);
   if (!find_case(name).front.empty()) {  // the case measures a front
     double edge = 0;
     for (int e = 0; e < m.n_edges; ++e) edge += m.edge_length[e];
