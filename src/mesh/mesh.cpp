@@ -261,28 +261,64 @@ SubMesh sub_mesh(const Mesh& mesh, const std::vector<unsigned char>& keep, const
   return sub;
 }
 
+namespace {
+
+std::vector<int> identity_order(int n) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  return order;
+}
+
+// the triangles in the order of their centroids along a Hilbert curve over the nodes' bounding box
+std::vector<int> hilbert_order(const RawMesh& raw, const std::vector<std::array<int, 3>>& tris) {
+  const int nt = static_cast<int>(tris.size());
+  std::vector<int> order = identity_order(nt);
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const auto& n : raw.nodes) {
+    x0 = std::min(x0, n[0]), x1 = std::max(x1, n[0]);
+    y0 = std::min(y0, n[1]), y1 = std::max(y1, n[1]);
+  }
+  const double scale = 65535.0 / std::max({x1 - x0, y1 - y0, 1e-300});
+  std::vector<std::uint64_t> key(nt);
+  for (int t = 0; t < nt; ++t) {
+    double cx = 0, cy = 0;
+    for (int i = 0; i < 3; ++i) cx += raw.nodes[tris[t][i]][0] / 3, cy += raw.nodes[tris[t][i]][1] / 3;
+    key[t] = hilbert(cx, cy, x0, y0, scale);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  return order;
+}
+
+// each cell's area, centroid, inradius, bed at the centroid and the linear bed's gradient
+void set_cell_geometry(Mesh& m) {
+  const int nt = m.n_cells;
+  m.area.resize(nt), m.centroid_x.resize(nt), m.centroid_y.resize(nt), m.inradius.resize(nt);
+  m.cell_bed.resize(nt), m.cell_bed_gradient.resize(nt);
+  for (int c = 0; c < nt; ++c) {
+    const auto& t = m.cell_nodes[c];
+    const double x0 = m.node_x[t[0]], y0 = m.node_y[t[0]], b0 = m.node_b[t[0]];
+    const double x1 = m.node_x[t[1]], y1 = m.node_y[t[1]], b1 = m.node_b[t[1]];
+    const double x2 = m.node_x[t[2]], y2 = m.node_y[t[2]], b2 = m.node_b[t[2]];
+    const double det = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+    m.area[c] = 0.5 * det;
+    m.centroid_x[c] = (x0 + x1 + x2) / 3;
+    m.centroid_y[c] = (y0 + y1 + y2) / 3;
+    const double perimeter = std::hypot(x1 - x0, y1 - y0) + std::hypot(x2 - x1, y2 - y1) + std::hypot(x0 - x2, y0 - y2);
+    m.inradius[c] = 2 * m.area[c] / perimeter;
+    m.cell_bed[c] = (b0 + b1 + b2) / 3;
+    m.cell_bed_gradient[c] = {((b1 - b0) * (y2 - y0) - (b2 - b0) * (y1 - y0)) / det,
+                              ((b2 - b0) * (x1 - x0) - (b1 - b0) * (x2 - x0)) / det};
+  }
+}
+
+}  // namespace
+
 Mesh build_mesh(const RawMesh& raw, bool renumber) {
   require_valid_mesh(raw);
   const int nt = static_cast<int>(raw.triangles.size());
   const std::vector<std::array<int, 3>> tris = counter_clockwise(raw);
   // cell order: Hilbert curve of the centroids
-  std::vector<int> order(nt);
-  std::iota(order.begin(), order.end(), 0);
-  if (renumber) {
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (const auto& n : raw.nodes) {
-      x0 = std::min(x0, n[0]), x1 = std::max(x1, n[0]);
-      y0 = std::min(y0, n[1]), y1 = std::max(y1, n[1]);
-    }
-    const double scale = 65535.0 / std::max({x1 - x0, y1 - y0, 1e-300});
-    std::vector<std::uint64_t> key(nt);
-    for (int t = 0; t < nt; ++t) {
-      double cx = 0, cy = 0;
-      for (int i = 0; i < 3; ++i) cx += raw.nodes[tris[t][i]][0] / 3, cy += raw.nodes[tris[t][i]][1] / 3;
-      key[t] = hilbert(cx, cy, x0, y0, scale);
-    }
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
-  }
+  const std::vector<int> order = renumber ? hilbert_order(raw, tris) : identity_order(nt);
   // nodes in order of first use; unused nodes dropped
   std::vector<int> node_id(raw.nodes.size(), -1);
   Mesh m;
@@ -307,24 +343,7 @@ Mesh build_mesh(const RawMesh& raw, bool renumber) {
       m.cell_nodes[c][i] = id;
     }
   }
-  // cell geometry
-  m.area.resize(nt), m.centroid_x.resize(nt), m.centroid_y.resize(nt), m.inradius.resize(nt);
-  m.cell_bed.resize(nt), m.cell_bed_gradient.resize(nt);
-  for (int c = 0; c < nt; ++c) {
-    const auto& t = m.cell_nodes[c];
-    const double x0 = m.node_x[t[0]], y0 = m.node_y[t[0]], b0 = m.node_b[t[0]];
-    const double x1 = m.node_x[t[1]], y1 = m.node_y[t[1]], b1 = m.node_b[t[1]];
-    const double x2 = m.node_x[t[2]], y2 = m.node_y[t[2]], b2 = m.node_b[t[2]];
-    const double det = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
-    m.area[c] = 0.5 * det;
-    m.centroid_x[c] = (x0 + x1 + x2) / 3;
-    m.centroid_y[c] = (y0 + y1 + y2) / 3;
-    const double perimeter = std::hypot(x1 - x0, y1 - y0) + std::hypot(x2 - x1, y2 - y1) + std::hypot(x0 - x2, y0 - y2);
-    m.inradius[c] = 2 * m.area[c] / perimeter;
-    m.cell_bed[c] = (b0 + b1 + b2) / 3;
-    m.cell_bed_gradient[c] = {((b1 - b0) * (y2 - y0) - (b2 - b0) * (y1 - y0)) / det,
-                              ((b2 - b0) * (x1 - x0) - (b1 - b0) * (x2 - x0)) / det};
-  }
+  set_cell_geometry(m);
   // edges, numbered in cell order so that a cell's edges sit near it in memory
   std::unordered_map<std::uint64_t, int> named;
   for (const auto& be : raw.boundary_edges) {
