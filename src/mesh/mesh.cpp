@@ -62,6 +62,64 @@ std::vector<std::array<int, 3>> counter_clockwise(const RawMesh& raw) {
 
 double Mesh::total_area() const { return std::accumulate(area.begin(), area.end(), 0.0); }
 
+namespace {
+
+// The first node, triangle, boundary edge or surface group of the raw mesh that is not a finite
+// number or refers to something that does not exist (empty: none)
+std::string broken_reference(const RawMesh& raw) {
+  for (std::size_t i = 0; i < raw.nodes.size(); ++i) {
+    const auto& n = raw.nodes[i];
+    if (!(std::isfinite(n[0]) && std::isfinite(n[1]) && std::isfinite(n[2]))) {
+      std::ostringstream s;
+      s << "node " << i << " has a coordinate or bed elevation that is not a finite number: (" << n[0] << ", " << n[1] << ", " << n[2] << ")";
+      return s.str();
+    }
+  }
+  for (const auto& t : raw.triangles)
+    for (int v : t)
+      if (v < 0 || static_cast<std::size_t>(v) >= raw.nodes.size())
+        return "a triangle refers to the node " + std::to_string(v) + ", which does not exist";
+  for (const auto& be : raw.boundary_edges)
+    if (be.a < 0 || be.b < 0 || static_cast<std::size_t>(be.a) >= raw.nodes.size() ||
+        static_cast<std::size_t>(be.b) >= raw.nodes.size() || be.name < 0 ||
+        static_cast<std::size_t>(be.name) >= raw.boundary_names.size())
+      return "a boundary edge refers to a node or a boundary name that does not exist";
+  if (!raw.triangle_region.empty() && raw.triangle_region.size() != raw.triangles.size())
+    return "the surface groups do not cover the triangles one to one";
+  for (int r : raw.triangle_region)
+    if (r < -1 || (r >= 0 && static_cast<std::size_t>(r) >= raw.region_names.size()))
+      return "a triangle refers to a surface group that does not exist";
+  return "";
+}
+
+// Where the projection onto (x, y) covers a point other than once: the boundary's winding number
+// around up to 64 sample centroids (empty: once at each)
+std::string covered_twice(const RawMesh& raw, const std::vector<std::array<int, 2>>& boundary) {
+  const int nt = static_cast<int>(raw.triangles.size());
+  const int samples = std::min(nt, 64);
+  for (int s = 0; s < samples; ++s) {
+    const auto& tri = raw.triangles[static_cast<long>(s) * nt / samples];
+    double cx = 0, cy = 0;
+    for (int i = 0; i < 3; ++i) cx += raw.nodes[tri[i]][0] / 3, cy += raw.nodes[tri[i]][1] / 3;
+    double winding = 0;
+    for (const auto& e : boundary) {
+      const double ax = raw.nodes[e[0]][0] - cx, ay = raw.nodes[e[0]][1] - cy;
+      const double bx = raw.nodes[e[1]][0] - cx, by = raw.nodes[e[1]][1] - cy;
+      winding += std::atan2(ax * by - ay * bx, ax * bx + ay * by);
+    }
+    winding /= 2 * M_PI;
+    if (std::abs(winding - 1.0) > 1e-6) {
+      std::ostringstream m;
+      m << "the projection onto (x, y) covers the point (" << cx << ", " << cy << ") "
+        << std::lround(winding) << " times (expected once: overlapping surfaces)";
+      return m.str();
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 MeshCheck check_mesh(const RawMesh& raw) {
   MeshCheck check;
   auto& problems = check.problems;
@@ -69,37 +127,10 @@ MeshCheck check_mesh(const RawMesh& raw) {
     problems.push_back("no triangles (expected a 2-D mesh of 3-node triangles)");
     return check;
   }
-  for (std::size_t i = 0; i < raw.nodes.size(); ++i) {
-    const auto& n = raw.nodes[i];
-    if (!(std::isfinite(n[0]) && std::isfinite(n[1]) && std::isfinite(n[2]))) {
-      std::ostringstream s;
-      s << "node " << i << " has a coordinate or bed elevation that is not a finite number: (" << n[0] << ", " << n[1] << ", " << n[2] << ")";
-      problems.push_back(s.str());
-      return check;
-    }
-  }
-  for (const auto& t : raw.triangles)
-    for (int v : t)
-      if (v < 0 || static_cast<std::size_t>(v) >= raw.nodes.size()) {
-        problems.push_back("a triangle refers to the node " + std::to_string(v) + ", which does not exist");
-        return check;
-      }
-  for (const auto& be : raw.boundary_edges)
-    if (be.a < 0 || be.b < 0 || static_cast<std::size_t>(be.a) >= raw.nodes.size() ||
-        static_cast<std::size_t>(be.b) >= raw.nodes.size() || be.name < 0 ||
-        static_cast<std::size_t>(be.name) >= raw.boundary_names.size()) {
-      problems.push_back("a boundary edge refers to a node or a boundary name that does not exist");
-      return check;
-    }
-  if (!raw.triangle_region.empty() && raw.triangle_region.size() != raw.triangles.size()) {
-    problems.push_back("the surface groups do not cover the triangles one to one");
+  if (const std::string broken = broken_reference(raw); !broken.empty()) {
+    problems.push_back(broken);
     return check;
   }
-  for (int r : raw.triangle_region)
-    if (r < -1 || (r >= 0 && static_cast<std::size_t>(r) >= raw.region_names.size())) {
-      problems.push_back("a triangle refers to a surface group that does not exist");
-      return check;
-    }
   const int nt = static_cast<int>(raw.triangles.size());
   // 1. degenerate triangles (zero projected area). Each surface of a .geo may be oriented either
   //    way, so each triangle is taken counter-clockwise; a fold then shows in step 2.
@@ -162,28 +193,8 @@ MeshCheck check_mesh(const RawMesh& raw) {
                        " boundary edge(s) without a physical name (add them to a Physical Curve such as "
                        "\"wall\" or \"outflow\"), first " + first_unnamed);
   // 4. the projection covers each point once: the boundary winds once around sample centroids
-  if (problems.empty()) {
-    const int samples = std::min(nt, 64);
-    for (int s = 0; s < samples; ++s) {
-      const auto& tri = raw.triangles[static_cast<long>(s) * nt / samples];
-      double cx = 0, cy = 0;
-      for (int i = 0; i < 3; ++i) cx += raw.nodes[tri[i]][0] / 3, cy += raw.nodes[tri[i]][1] / 3;
-      double winding = 0;
-      for (const auto& e : boundary) {
-        const double ax = raw.nodes[e[0]][0] - cx, ay = raw.nodes[e[0]][1] - cy;
-        const double bx = raw.nodes[e[1]][0] - cx, by = raw.nodes[e[1]][1] - cy;
-        winding += std::atan2(ax * by - ay * bx, ax * bx + ay * by);
-      }
-      winding /= 2 * M_PI;
-      if (std::abs(winding - 1.0) > 1e-6) {
-        std::ostringstream m;
-        m << "the projection onto (x, y) covers the point (" << cx << ", " << cy << ") "
-          << std::lround(winding) << " times (expected once: overlapping surfaces)";
-        problems.push_back(m.str());
-        break;
-      }
-    }
-  }
+  if (problems.empty())
+    if (const std::string twice = covered_twice(raw, boundary); !twice.empty()) problems.push_back(twice);
   return check;
 }
 
