@@ -124,13 +124,10 @@ std::vector<std::string> split(const std::string& line, char by = ',') {
   return out;
 }
 
-}  // namespace
-
-int run_sweep(const SweepOptions& opt) {
-  if (opt.sets.empty()) throw InputError("command line", "--set", "give at least one KEY=V1,V2,... to sweep");
-  if (opt.jobs < 1) throw InputError("command line", "--jobs", "expected at least 1 run at once");
+// --set KEY=V1,V2,...: the swept keys and their values
+std::vector<Axis> parse_axes(const std::vector<std::string>& sets) {
   std::vector<Axis> axes;
-  for (const auto& text : opt.sets) {
+  for (const auto& text : sets) {
     const SceneOverride o = parse_override(text, "--set");
     Axis a{o.key, split(o.value)};
     for (const auto& v : a.values)
@@ -139,7 +136,11 @@ int run_sweep(const SweepOptions& opt) {
       if (b.key == a.key) throw InputError("command line", "--set " + text, "the key " + a.key + " is swept twice");
     axes.push_back(std::move(a));
   }
-  // every combination, the last key fastest; each scene read (and so checked) before any run
+  return axes;
+}
+
+// every combination of the axes' values, the last key fastest
+std::vector<std::vector<SceneOverride>> combinations(const std::vector<Axis>& axes) {
   std::vector<std::vector<SceneOverride>> combos(1);
   for (const auto& a : axes) {
     std::vector<std::vector<SceneOverride>> next;
@@ -151,14 +152,13 @@ int run_sweep(const SweepOptions& opt) {
       }
     combos = std::move(next);
   }
-  if (combos.size() > 10000) throw InputError("command line", "--set", "more than 10000 runs (" + std::to_string(combos.size()) + ")");
-  std::vector<std::string> scene_names;  // each run's summary is <name>_summary.csv
-  for (const auto& c : combos) scene_names.push_back(read_scene(opt.scene, c).name);
-  const Scene base = read_scene(opt.scene);
-  const fs::path dir = opt.output_directory.empty() ? fs::path(base.output_directory) / (base.name + "_sweep") : fs::path(opt.output_directory);
-  // runs already there: kept when finished with the same parameters
-  std::vector<fs::path> run_dirs;
-  std::vector<int> exit_codes(combos.size(), -1);
+  return combos;
+}
+
+// run_NNNN per combination in dir; a run already there that finished with the same parameters
+// keeps its exit code (-1: to run) and its wall time
+void find_runs(const fs::path& dir, const std::vector<std::vector<SceneOverride>>& combos, std::vector<fs::path>& run_dirs,
+               std::vector<int>& exit_codes, std::vector<double>& wall) {
   for (std::size_t i = 0; i < combos.size(); ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "run_%04zu", i);
@@ -169,21 +169,84 @@ int run_sweep(const SweepOptions& opt) {
                        "holds a run of other parameters than this sweep's; sweep into another --out or remove it");
     const fs::path code = run_dirs.back() / "exit_code";
     if (fs::exists(code)) exit_codes[i] = std::atoi(read_text(code).c_str());
+    if (exit_codes[i] >= 0 && fs::exists(run_dirs[i] / "wall_s")) wall[i] = std::atof(read_text(run_dirs[i] / "wall_s").c_str());
   }
+}
+
+// sweep.csv: per run its parameters, status, exit code, wall time and summary row; counts the
+// failed runs
+std::string sweep_table(const std::vector<Axis>& axes, const std::vector<std::vector<SceneOverride>>& combos,
+                        const std::vector<fs::path>& run_dirs, const std::vector<std::string>& scene_names,
+                        const std::vector<int>& exit_codes, const std::vector<double>& wall, std::size_t& failed) {
+  std::string header, table;
+  std::vector<std::string> summary_columns;
+  for (std::size_t i = 0; i < combos.size(); ++i) {
+    const fs::path summary = run_dirs[i] / (scene_names[i] + "_summary.csv");
+    if (exit_codes[i] == 0 && fs::exists(summary) && summary_columns.empty()) {
+      std::istringstream s(read_text(summary));
+      std::string line;
+      std::getline(s, line);
+      summary_columns = split(line);
+    }
+  }
+  header = "run";
+  for (const auto& a : axes) header += "," + a.key;
+  header += ",status,exit_code,wall_s";
+  for (const auto& c : summary_columns) header += "," + c;
+  for (std::size_t i = 0; i < combos.size(); ++i) {
+    std::string row = run_dirs[i].filename().string();
+    for (const auto& o : combos[i]) row += "," + o.value;
+    const int code = exit_codes[i];
+    row += std::string(",") + (code == 0 ? "ok" : code < 0 ? "not run" : "failed") + "," + (code < 0 ? "" : std::to_string(code));
+    char seconds[32] = "";
+    if (wall[i] >= 0) std::snprintf(seconds, sizeof seconds, "%.3f", wall[i]);
+    row += std::string(",") + seconds;
+    std::vector<std::string> values(summary_columns.size());
+    const fs::path summary = run_dirs[i] / (scene_names[i] + "_summary.csv");
+    if (code == 0 && fs::exists(summary)) {
+      std::istringstream s(read_text(summary));
+      std::string head_line, value_line;
+      std::getline(s, head_line), std::getline(s, value_line);
+      const auto names = split(head_line), got = split(value_line);
+      for (std::size_t k = 0; k < names.size() && k < got.size(); ++k)
+        for (std::size_t j = 0; j < summary_columns.size(); ++j)
+          if (summary_columns[j] == names[k]) values[j] = got[k];
+    }
+    for (const auto& v : values) row += "," + v;
+    table += row + "\n";
+    failed += code != 0 && code >= 0;
+  }
+  return header + "\n" + table;
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& opt) {
+  if (opt.sets.empty()) throw InputError("command line", "--set", "give at least one KEY=V1,V2,... to sweep");
+  if (opt.jobs < 1) throw InputError("command line", "--jobs", "expected at least 1 run at once");
+  const std::vector<Axis> axes = parse_axes(opt.sets);
+  // every combination, the last key fastest; each scene read (and so checked) before any run
+  const std::vector<std::vector<SceneOverride>> combos = combinations(axes);
+  if (combos.size() > 10000) throw InputError("command line", "--set", "more than 10000 runs (" + std::to_string(combos.size()) + ")");
+  std::vector<std::string> scene_names;  // each run's summary is <name>_summary.csv
+  for (const auto& c : combos) scene_names.push_back(read_scene(opt.scene, c).name);
+  const Scene base = read_scene(opt.scene);
+  const fs::path dir = opt.output_directory.empty() ? fs::path(base.output_directory) / (base.name + "_sweep") : fs::path(opt.output_directory);
+  // runs already there: kept when finished with the same parameters
+  std::vector<fs::path> run_dirs;
+  std::vector<int> exit_codes(combos.size(), -1);
+  std::vector<double> wall(combos.size(), -1.0);  // each run's process, start to exit [s]
+  find_runs(dir, combos, run_dirs, exit_codes, wall);
   std::error_code made;
   fs::create_directories(dir, made);
   if (made) throw InputError(dir.string(), "", "cannot create the sweep's directory (" + made.message() + ")");
-  std::size_t kept = 0;
-  for (int c : exit_codes) kept += c >= 0;
+  const std::size_t kept = exit_codes.size() - std::count(exit_codes.begin(), exit_codes.end(), -1);
   std::printf("sweep of %s: %zu runs in %s (%zu kept from before), %d at once\n", opt.scene.c_str(), combos.size(),
               dir.c_str(), kept, opt.jobs);
   std::fflush(stdout);
   // the runs, jobs at once
   std::map<pid_t, std::size_t> running;
   std::map<pid_t, std::chrono::steady_clock::time_point> started;
-  std::vector<double> wall(combos.size(), -1.0);  // each run's process, start to exit [s]
-  for (std::size_t i = 0; i < combos.size(); ++i)
-    if (exit_codes[i] >= 0 && fs::exists(run_dirs[i] / "wall_s")) wall[i] = std::atof(read_text(run_dirs[i] / "wall_s").c_str());
   std::size_t next = 0;
   bool interrupted = false;
   Chart chart(dir);
@@ -225,47 +288,10 @@ int run_sweep(const SweepOptions& opt) {
     if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   // the table: the parameters, the exit code and each run's summary row (app/simulation.cpp)
-  std::string header, table;
   std::size_t failed = 0;
-  std::vector<std::string> summary_columns;
-  for (std::size_t i = 0; i < combos.size(); ++i) {
-    const fs::path summary = run_dirs[i] / (scene_names[i] + "_summary.csv");
-    if (exit_codes[i] == 0 && fs::exists(summary) && summary_columns.empty()) {
-      std::istringstream s(read_text(summary));
-      std::string line;
-      std::getline(s, line);
-      summary_columns = split(line);
-    }
-  }
-  header = "run";
-  for (const auto& a : axes) header += "," + a.key;
-  header += ",status,exit_code,wall_s";
-  for (const auto& c : summary_columns) header += "," + c;
-  for (std::size_t i = 0; i < combos.size(); ++i) {
-    std::string row = run_dirs[i].filename().string();
-    for (const auto& o : combos[i]) row += "," + o.value;
-    const int code = exit_codes[i];
-    row += std::string(",") + (code == 0 ? "ok" : code < 0 ? "not run" : "failed") + "," + (code < 0 ? "" : std::to_string(code));
-    char seconds[32] = "";
-    if (wall[i] >= 0) std::snprintf(seconds, sizeof seconds, "%.3f", wall[i]);
-    row += std::string(",") + seconds;
-    std::vector<std::string> values(summary_columns.size());
-    const fs::path summary = run_dirs[i] / (scene_names[i] + "_summary.csv");
-    if (code == 0 && fs::exists(summary)) {
-      std::istringstream s(read_text(summary));
-      std::string head_line, value_line;
-      std::getline(s, head_line), std::getline(s, value_line);
-      const auto names = split(head_line), got = split(value_line);
-      for (std::size_t k = 0; k < names.size() && k < got.size(); ++k)
-        for (std::size_t j = 0; j < summary_columns.size(); ++j)
-          if (summary_columns[j] == names[k]) values[j] = got[k];
-    }
-    for (const auto& v : values) row += "," + v;
-    table += row + "\n";
-    failed += code != 0 && code >= 0;
-  }
+  const std::string table = sweep_table(axes, combos, run_dirs, scene_names, exit_codes, wall, failed);
   const std::string csv = (dir / "sweep.csv").string();
-  write_file_atomically(csv, header + "\n" + table);
+  write_file_atomically(csv, table);
   std::printf("summary: %s (%zu of %zu runs failed)\n", csv.c_str(), failed, combos.size());
   if (!interrupted) {
     if (chart.draw()) std::printf("chart: %s\n", (dir / "sweep.png").c_str());
