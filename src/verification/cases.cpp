@@ -85,6 +85,92 @@ void incline(Setup& s, double x_start, double length, double zeta, double delta)
   s.model = DryModel(p);
 }
 
+// the steady flows over a bump (SWASHES §3.1.1): their inlet discharge, outlet and start
+void set_up_bump(Setup& s, const std::string& name, double size) {
+  const auto kind = name == "bump_subcritical"     ? exact::BumpFlow::subcritical
+                    : name == "bump_transcritical" ? exact::BumpFlow::transcritical
+                                                   : exact::BumpFlow::jump;
+  const exact::BumpFlow bf(kind);
+  s.mesh = strip(0, 25, size, [](double x, double) { return exact::BumpFlow::bed(x); }, "inlet", "outlet");
+  BoundaryCondition inlet{BoundaryKind::discharge, {1.0}};
+  inlet.discharge = bf.q;
+  BoundaryCondition outlet{BoundaryKind::outflow, {}};
+  if (kind != exact::BumpFlow::transcritical) {
+    outlet.kind = BoundaryKind::fixed_depth;
+    outlet.depth = bf.h_out;
+  }
+  s.boundaries["inlet"] = inlet;
+  s.boundaries["outlet"] = outlet;
+  s.exact = [bf](double x, double, double) { return exact::State{bf.depth(x), bf.q / bf.depth(x), 0}; };
+  s.steady = true;
+  s.start_level = kind == exact::BumpFlow::transcritical ? 0.66 : bf.h_out;
+  s.start_discharge = bf.q;
+  s.end_time = 300.0;  // the longest it may take to settle
+  if (kind == exact::BumpFlow::jump) {
+    // the jump: the first cell past the crest deeper than the mean conjugate depth
+    s.front = FrontRule{0.5 * (bf.depth(bf.jump_x - 1e-9) + bf.depth(bf.jump_x + 1e-9)), 10.5, 25.0, false};
+  }
+}
+
+// the incline cases on a plan-view terrain
+void set_up_terrain_incline(Setup& s, const std::string& name, double size) {
+  // The two incline cases on a plan-view terrain (docs/terrain.md): the plane b = -tan(theta) x
+  // as the bed, meshed in plan at the size times cos(theta) (the chute's resolution along the
+  // slope); the exact state at plan x is the chute's at s = x / cos(theta), as the column's
+  // plan depth h_n / cos(theta) and plan velocity (u cos(theta), v)
+  const bool dam = name == "terrain_dam_break";
+  const double theta = (dam ? 22 : 40) * deg, c = std::cos(theta), slope = std::tan(theta);
+  const double x0 = dam ? -20 : -3, x1 = dam ? 40 : 10.5;
+  s.mesh = build_mesh(mesh_rectangle(x0 * c, x1 * c, 0.0, 4 * size, size * c,
+                                     {"wall", "wall", "wall", dam ? "upper" : "wall"},
+                                     [slope](double x, double) { return -slope * x; }));
+  s.mesh.plan_view = true;
+  if (dam) s.boundaries["upper"] = BoundaryCondition{BoundaryKind::outflow, {}};
+  DryModel::Parameters p;
+  p.basal_friction_angle = (dam ? 21 : 24) * deg;
+  s.model = DryModel(p);
+  ExactFn on_slope;
+  if (dam) {
+    const exact::GranularDamBreak gd(1.0, theta, 21 * deg);
+    on_slope = [gd](double x, double, double t) { return gd.at(x, t); };
+  } else {
+    const exact::SlidingCap cap(theta, 24 * deg, 0.1, 2.0, 0.0);
+    on_slope = [cap](double x, double, double t) { return cap.at(x, t); };
+  }
+  s.exact = [on_slope, c](double x, double y, double t) {
+    const exact::State e = on_slope(x / c, y, t);
+    return exact::State{e.h / c, e.u * c, e.v};
+  };
+  s.end_time = dam ? 5.0 : 2.0;
+  s.front.threshold = (dam ? 1e-2 : 1e-3) / c;
+}
+
+// the 2-D similarity solution on a plan-view terrain
+void set_up_terrain_similarity(Setup& s, const std::string& name, double size) {
+  // Hutter et al. (1993)'s spreading cap as AvaFrame's avaSimilaritySol sets it: 4 m high (normal
+  // to the slope), 80 m in radius on the 35 degree plane, delta = 25 degrees, to t = 5 s; in plan
+  // as the terrain cases above, walls beyond its reach (at 5 s the cap spans xi in [-66, 113],
+  // |y| < 83 m on the slope). The solution takes the friction across the slope as g C v / u_c
+  // for g C v / |u|, so it solves the equations exactly only without friction: the frictionless
+  // twin (delta = 0, xi in [-19, 160] at 5 s) has no such approximation (docs/terrain.md)
+  const bool friction = name == "terrain_similarity";
+  const double theta = 35 * deg, delta = (friction ? 25 : 0) * deg, c = std::cos(theta), slope = std::tan(theta);
+  const double xi0 = -90, xi1 = friction ? 130 : 180;  // the cap starts on xi in [-80, 80]
+  s.mesh = build_mesh(mesh_rectangle(xi0 * c, xi1 * c, -95, 95, size * c, {"wall", "wall", "wall", "wall"},
+                                     [slope](double x, double) { return -slope * x; }));
+  s.mesh.plan_view = true;
+  DryModel::Parameters p;
+  p.basal_friction_angle = delta;
+  s.model = DryModel(p);
+  s.end_time = 5.0;
+  const auto cap = std::make_shared<const exact::SpreadingCap>(theta, delta, 4.0, 80.0, s.end_time);
+  s.exact = [cap, c](double x, double y, double t) {
+    const exact::State e = cap->at(x / c, y, t);
+    return exact::State{e.h / c, e.u * c, e.v};
+  };
+  s.front.threshold = 1e-2 / c;
+}
+
 Setup make_setup(const std::string& name, double size) {
   Setup s;
   auto wall = BoundaryCondition{BoundaryKind::wall, {}};
@@ -110,29 +196,7 @@ Setup make_setup(const std::string& name, double size) {
     s.exact = [th](double x, double y, double t) { return th.at(x, y, t); };
     s.end_time = th.period();
   } else if (name == "bump_subcritical" || name == "bump_transcritical" || name == "bump_jump") {
-    const auto kind = name == "bump_subcritical"     ? exact::BumpFlow::subcritical
-                      : name == "bump_transcritical" ? exact::BumpFlow::transcritical
-                                                     : exact::BumpFlow::jump;
-    const exact::BumpFlow bf(kind);
-    s.mesh = strip(0, 25, size, [](double x, double) { return exact::BumpFlow::bed(x); }, "inlet", "outlet");
-    BoundaryCondition inlet{BoundaryKind::discharge, {1.0}};
-    inlet.discharge = bf.q;
-    BoundaryCondition outlet{BoundaryKind::outflow, {}};
-    if (kind != exact::BumpFlow::transcritical) {
-      outlet.kind = BoundaryKind::fixed_depth;
-      outlet.depth = bf.h_out;
-    }
-    s.boundaries["inlet"] = inlet;
-    s.boundaries["outlet"] = outlet;
-    s.exact = [bf](double x, double, double) { return exact::State{bf.depth(x), bf.q / bf.depth(x), 0}; };
-    s.steady = true;
-    s.start_level = kind == exact::BumpFlow::transcritical ? 0.66 : bf.h_out;
-    s.start_discharge = bf.q;
-    s.end_time = 300.0;  // the longest it may take to settle
-    if (kind == exact::BumpFlow::jump) {
-      // the jump: the first cell past the crest deeper than the mean conjugate depth
-      s.front = FrontRule{0.5 * (bf.depth(bf.jump_x - 1e-9) + bf.depth(bf.jump_x + 1e-9)), 10.5, 25.0, false};
-    }
+    set_up_bump(s, name, size);
   } else if (name == "granular_dam_break") {
     // Mangeney et al. (2000): 1 m of grains for x <= 0 on a 22 degree incline, delta = 21 degrees,
     // to t = 5 s (front at 32.4514 m); the uniform part enters through the open upper end
@@ -152,58 +216,9 @@ Setup make_setup(const std::string& name, double size) {
     s.end_time = 2.0;
     s.front.threshold = 1e-3;
   } else if (name == "terrain_dam_break" || name == "terrain_sliding_cap") {
-    // The two incline cases on a plan-view terrain (docs/terrain.md): the plane b = -tan(theta) x
-    // as the bed, meshed in plan at the size times cos(theta) (the chute's resolution along the
-    // slope); the exact state at plan x is the chute's at s = x / cos(theta), as the column's
-    // plan depth h_n / cos(theta) and plan velocity (u cos(theta), v)
-    const bool dam = name == "terrain_dam_break";
-    const double theta = (dam ? 22 : 40) * deg, c = std::cos(theta), slope = std::tan(theta);
-    const double x0 = dam ? -20 : -3, x1 = dam ? 40 : 10.5;
-    s.mesh = build_mesh(mesh_rectangle(x0 * c, x1 * c, 0.0, 4 * size, size * c,
-                                       {"wall", "wall", "wall", dam ? "upper" : "wall"},
-                                       [slope](double x, double) { return -slope * x; }));
-    s.mesh.plan_view = true;
-    if (dam) s.boundaries["upper"] = BoundaryCondition{BoundaryKind::outflow, {}};
-    DryModel::Parameters p;
-    p.basal_friction_angle = (dam ? 21 : 24) * deg;
-    s.model = DryModel(p);
-    ExactFn on_slope;
-    if (dam) {
-      const exact::GranularDamBreak gd(1.0, theta, 21 * deg);
-      on_slope = [gd](double x, double, double t) { return gd.at(x, t); };
-    } else {
-      const exact::SlidingCap cap(theta, 24 * deg, 0.1, 2.0, 0.0);
-      on_slope = [cap](double x, double, double t) { return cap.at(x, t); };
-    }
-    s.exact = [on_slope, c](double x, double y, double t) {
-      const exact::State e = on_slope(x / c, y, t);
-      return exact::State{e.h / c, e.u * c, e.v};
-    };
-    s.end_time = dam ? 5.0 : 2.0;
-    s.front.threshold = (dam ? 1e-2 : 1e-3) / c;
+    set_up_terrain_incline(s, name, size);
   } else if (name == "terrain_similarity" || name == "terrain_similarity_frictionless") {
-    // Hutter et al. (1993)'s spreading cap as AvaFrame's avaSimilaritySol sets it: 4 m high (normal
-    // to the slope), 80 m in radius on the 35 degree plane, delta = 25 degrees, to t = 5 s; in plan
-    // as the terrain cases above, walls beyond its reach (at 5 s the cap spans xi in [-66, 113],
-    // |y| < 83 m on the slope). The solution takes the friction across the slope as g C v / u_c
-    // for g C v / |u|, so it solves the equations exactly only without friction: the frictionless
-    // twin (delta = 0, xi in [-19, 160] at 5 s) has no such approximation (docs/terrain.md)
-    const bool friction = name == "terrain_similarity";
-    const double theta = 35 * deg, delta = (friction ? 25 : 0) * deg, c = std::cos(theta), slope = std::tan(theta);
-    const double xi0 = -90, xi1 = friction ? 130 : 180;  // the cap starts on xi in [-80, 80]
-    s.mesh = build_mesh(mesh_rectangle(xi0 * c, xi1 * c, -95, 95, size * c, {"wall", "wall", "wall", "wall"},
-                                       [slope](double x, double) { return -slope * x; }));
-    s.mesh.plan_view = true;
-    DryModel::Parameters p;
-    p.basal_friction_angle = delta;
-    s.model = DryModel(p);
-    s.end_time = 5.0;
-    const auto cap = std::make_shared<const exact::SpreadingCap>(theta, delta, 4.0, 80.0, s.end_time);
-    s.exact = [cap, c](double x, double y, double t) {
-      const exact::State e = cap->at(x / c, y, t);
-      return exact::State{e.h / c, e.u * c, e.v};
-    };
-    s.front.threshold = 1e-2 / c;
+    set_up_terrain_similarity(s, name, size);
   } else if (name == "vortex") {
     // a smooth vortex carried at 1 m/s across [-3, 4] x [-3, 3] for 1 s: at the boundaries its
     // perturbation is below 1e-6 (at [-2, 3] x [-2, 2], 1e-3 m/s: the inflow and the walls, which
