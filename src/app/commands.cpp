@@ -300,7 +300,7 @@ int command_verify_list() {
 
 
 int command_keys() {
-  // a range as the scene's messages write it, in the unit's terms
+  // a range in interval notation, in the unit's terms; a unit without its leading space
   auto range = [](double low, double high, bool open_high) {
     std::ostringstream r;
     r << "[" << low << ", ";
@@ -308,19 +308,18 @@ int command_keys() {
     else r << high << (open_high ? ")" : "]");
     return r.str();
   };
+  auto shown = [](const std::string& unit) { return unit.empty() ? unit : unit.substr(1); };
   std::printf("| kind | key | unit | range | default | hashed |\n|---|---|---|---|---|---|\n");
   for (const auto& name : model_name_list())
     with_model(name, [&]<class Model>() {
       const typename Model::Parameters defaults{};
       for (const auto& k : Model::scene_keys) {
-        const bool degrees = std::string(k.unit) == " degrees";
         std::ostringstream fallback;
         if (k.required) fallback << "required";
         else if (k.field && !(defaults.*k.field >= k.low)) fallback << "none";  // absent: not given
-        else if (k.field) fallback << defaults.*k.field / (degrees ? M_PI / 180 : 1.0);
+        else if (k.field) fallback << defaults.*k.field / held_per_given(k.unit);
         else fallback << k.low;
-        const std::string unit = std::string(k.unit).empty() ? "" : std::string(k.unit).substr(1);
-        std::printf("| %s | `%s` | %s | %s | %s | %s |\n", Model::name, k.key, unit.c_str(),
+        std::printf("| %s | `%s` | %s | %s | %s | %s |\n", Model::name, k.key, shown(k.unit).c_str(),
                     range(k.low, k.high, k.open_high).c_str(), fallback.str().c_str(),
                     !k.field ? "no" : k.hash == KeyHash::always ? "always" : "where set");
       }
@@ -332,7 +331,7 @@ int command_keys() {
         if (std::isnan(p.default_value)) fallback << "required";
         else fallback << p.default_value;
         std::printf("| basal_law = \"%s\" | `%s` | %s | %s | %s | with the law |\n", Law::name, p.key,
-                    std::string(p.unit).substr(std::string(p.unit).empty() ? 0 : 1).c_str(),
+                    shown(p.unit).c_str(),
                     range(p.low, p.high, false).c_str(), fallback.str().c_str());
       }
     });

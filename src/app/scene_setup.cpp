@@ -98,7 +98,7 @@ std::uint64_t scene_hash(const Scene& sc, const Mesh& mesh) {
       if (k.hash == KeyHash::always) h.number(p.*k.field);
       else if (p.*k.field != defaults.*k.field) h.text(k.key), h.number(p.*k.field);
     }
-    if constexpr (requires { p.basal_law; p.basal_parameters; })
+    if constexpr (TakesBasalLaws<Model>)
       if (p.basal_law != 0) {  // hashed when not Coulomb, so Coulomb scenes keep their hashes
         h.integer(p.basal_law);
         for (double v : p.basal_parameters) h.number(v);

@@ -112,20 +112,12 @@ void read_chute(const std::string& path, const toml::table& root, Scene& sc) {
   if (sc.chute.empty()) sc.chute.push_back({1.0, 0.0, 0.0});
 }
 
-// A model that takes basal laws (models/basal_laws.hpp): its Parameters hold the law's index and
-// values.
-template <class Model>
-concept WithBasalLaws = requires(typename Model::Parameters p) {
-  p.basal_law = 0;
-  p.basal_parameters[0] = 0.0;
-};
-
 // the name of the first model of the table with basal laws, for messages
 std::string basal_law_model() {
   std::string name;
   for (const auto& m : model_name_list())
     with_model(m, [&]<class Model>() {
-      if (name.empty() && WithBasalLaws<Model>) name = Model::name;
+      if (name.empty() && TakesBasalLaws<Model>) name = Model::name;
     });
   return name;
 }
@@ -146,10 +138,9 @@ void read_basal_law(Section& model, typename Model::Parameters& p) {
           if (model.has(q.key)) model.fail(q.key, std::string("is a parameter of the ") + Law::name + " law, not of " + law_name);
           continue;
         }
-        const bool angle = std::string(q.unit) == " degrees";
         const double value = std::isnan(q.default_value) ? model.number(q.key, q.low, q.high, q.unit)
                                                           : model.number_or(q.key, q.default_value, q.low, q.high, q.unit);
-        p.basal_parameters[k] = value * (angle ? deg : 1.0);
+        p.basal_parameters[k] = value * held_per_given(q.unit);
       }
     });
 }
@@ -175,7 +166,7 @@ void refuse_other_keys(Section& model) {
           model.fail(k.key, std::string("is a parameter of the ") + Other::name + " model" + reason(k.key) + "; the " +
                                 Model::name + kind);
     });
-  if constexpr (!WithBasalLaws<Model>) {
+  if constexpr (!TakesBasalLaws<Model>) {
     const std::string owner = basal_law_model();
     if (model.has("basal_law"))
       model.fail("basal_law", "is a key of the " + owner + " model" + reason("basal_law") + "; the " + Model::name + kind);
@@ -193,12 +184,12 @@ template <class Model>
 void read_model_keys(Section& model, typename Model::Parameters& p) {
   refuse_other_keys<Model>(model);
   for (const auto& k : Model::scene_keys) {
-    const double scale = std::string(k.unit) == " degrees" ? deg : 1.0;
+    const double scale = held_per_given(k.unit);
     const double value = k.required ? model.number(k.key, k.low, k.high, k.unit, nullptr, k.open_high)
                                     : model.number_or(k.key, k.field ? p.*k.field / scale : k.low, k.low, k.high, k.unit, k.open_high);
     if (k.field) p.*k.field = value * scale;
   }
-  if constexpr (WithBasalLaws<Model>) read_basal_law<Model>(model, p);
+  if constexpr (TakesBasalLaws<Model>) read_basal_law<Model>(model, p);
   if (const KeyFault fault = Model::check(p); !fault.first.empty()) model.fail(fault.first, fault.second);
 }
 
@@ -404,8 +395,8 @@ void read_numerics(const std::string& path, const toml::table& root, Scene& sc, 
   if (o.time_levels > 1) {  // what local time steps are built for (docs/scheme.md, "Local time steps")
     if (o.time_integrator != TimeIntegrator::ssp_rk2)
       num.fail("time_levels", "local time steps need time_integrator = \"ssp_rk2\" (the scene gives \"" + ti + "\")");
-    bool local_steps = false;  // the solver's local time steps take one lane per cell and no fraction
-    with_model(sc.model, [&]<class Model>() { local_steps = Model::implicit_step_lanes == 1 && !FractionModel<Model>; });
+    bool local_steps = false;
+    with_model(sc.model, [&]<class Model>() { local_steps = takes_local_time_steps<Model>; });
     if (!local_steps) num.fail("time_levels", "local time steps are built for model.kind = \"dry\" only");
     if (sc.gate) num.fail("time_levels", "local time steps take no [gate]");
   }

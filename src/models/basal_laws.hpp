@@ -15,6 +15,14 @@ namespace granfv {
 using BasalLaws = std::tuple<CoulombLaw, VoellmyLaw, PouliquenForterreLaw, SamosAtLaw>;
 constexpr int n_basal_laws = std::tuple_size_v<BasalLaws>;
 
+// A model that takes the basal laws: its Parameters hold a law's index in the table and its values
+// (the scene parser reads them, the scene hash takes them)
+template <class Model>
+concept TakesBasalLaws = requires(typename Model::Parameters p) {
+  p.basal_law = 0;
+  p.basal_parameters[0] = 0.0;
+};
+
 // Calls f.template operator()<Law>() for the law of this index (0 <= index < n_basal_laws).
 template <class F>
 inline void with_basal_law(int index, F&& f) {

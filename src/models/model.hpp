@@ -29,6 +29,11 @@ concept FractionModel = M::fraction_component >= 0 && requires(const M model, co
   { model.fraction_at(Y, Y, P, P) } -> std::convertible_to<double>;
 };
 
+// The models the solver's local time steps are built for (solver/local_steps.cpp): an implicit step
+// one cell at a time, no transported fraction. The solver and the scene parser both ask this.
+template <class M>
+constexpr bool takes_local_time_steps = M::implicit_step_lanes == 1 && !FractionModel<M>;
+
 template <class M>
 concept FlowModel = requires(const M model, const double* P, const double* Uc, double* U, double* F, double x,
                              const SlopeGeometry& slope) {

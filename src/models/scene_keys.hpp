@@ -2,10 +2,15 @@
 // words its messages from them and the scene hash takes them, so a model's parameters are
 // written down once, in its own file.
 #pragma once
+#include <cmath>
 #include <string>
 #include <utility>
 
 namespace granfv {
+
+// The factor from a value as a scene gives it to the value held: pi/180 for the unit " degrees"
+// (an angle read in degrees, held in radians), else 1 (a model's keys and the basal laws' alike)
+inline double held_per_given(const std::string& unit) { return unit == " degrees" ? M_PI / 180.0 : 1.0; }
 
 // How a parameter enters the scene hash (a checkpoint restarts only with its scene's hash):
 // always, or with its name where it differs from the default (a key that a scene may add

@@ -211,7 +211,7 @@ template <FlowModel Model>
 void Solver<Model>::update_local(int stage, const int* cells, int count, int due_level) {
   // the update (update.cpp) of a due cell with its own step: every edge's applied flux of the
   // stage (computed now or earlier in the macro step), its sources, friction, bed source
-  if constexpr (Model::implicit_step_lanes == 1 && !has_fraction) {
+  if constexpr (takes_local_time_steps<Model>) {
     const double a0 = stage == 0 ? 0.0 : 0.5;  // SSP-RK2 (solver/ssp.hpp)
     bool bad = false;
 #pragma omp parallel for schedule(static) reduction(|| : bad)

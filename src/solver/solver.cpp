@@ -64,7 +64,7 @@ Solver<Model>::Solver(const Mesh& mesh, const ChuteProfile& chute, const Model& 
   U_.assign(static_cast<std::size_t>(NC) * n, 0.0);
   U0_ = U_;
   if (options_.time_levels > 1) {  // solver/local_steps.cpp
-    if (Model::implicit_step_lanes != 1 || has_fraction)
+    if (!takes_local_time_steps<Model>)
       throw std::invalid_argument("Solver: local time steps are built for the dry model only");
     edge_dt_.assign(mesh_.n_edges, INFINITY);
     edge_applied_.assign(static_cast<std::size_t>(mesh_.n_edges) * 2 * NC, 0.0);
