@@ -47,6 +47,13 @@ set_tests_properties(keys_table PROPERTIES LABELS unit)
 add_test(NAME structure COMMAND ${CMAKE_SOURCE_DIR}/tools/structure)
 set_tests_properties(structure PROPERTIES LABELS unit)
 
+# The Darmstadt chute written as a DEM and run as a terrain scene gives the chute scene's fronts,
+# rears and widths within one cell (docs/terrain.md, "The chute as a DEM"; coarse meshes)
+add_test(NAME chute_as_terrain COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/chute_as_terrain.py
+         --granfv $<TARGET_FILE:granfv> --work ${CMAKE_CURRENT_BINARY_DIR}/chute_as_terrain --size 0.012
+         --chute-sizes 0.024,0.008 --threads 1 --tolerance 0.024)
+set_tests_properties(chute_as_terrain PROPERTIES LABELS verification)
+
 # Every shipped scene, shortened, against stored norms (tests/regression/regression.py states the policy)
 add_test(NAME regression COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression.py $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
 set_tests_properties(regression PROPERTIES LABELS regression)

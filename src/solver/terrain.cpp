@@ -42,12 +42,15 @@ void Solver<Model>::add_terrain_pressure(const int* edges, int count) {
                                                geo_.gp_cos[static_cast<std::size_t>(e) * geo_.gauss_points + g], rest_preserving);
       share += (geo_.gauss_points == 1 ? 1.0 : geo_.gauss_w[g]) * p;
     }
-    // the edge's direction m - n = -c² (grad b . n) grad b: its mean c² and bed gradient
+    // the edge's direction m - n = -c² (grad b . n) grad b, with the mean bed gradient of its two
+    // cells and the c² = 1 / (1 + |grad b|²) of that gradient: the projector's eigenvalue along it,
+    // 1 - c² |grad b|² = c², stays in (0, 1] (with the cells' mean c² it would not: between a
+    // 40° incline and a wall of slope 17 it is -20, a pressure that pulls)
     const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
     const auto& gl = mesh_.cell_bed_gradient[l];
     const auto& gr = mesh_.cell_bed_gradient[r >= 0 ? r : l];
     const double gx = 0.5 * (gl[0] + gr[0]), gy = 0.5 * (gl[1] + gr[1]);
-    const double turn = -geo_.gp_cos[static_cast<std::size_t>(e) * geo_.gauss_points] * (gx * mesh_.edge_nx[e] + gy * mesh_.edge_ny[e]);
+    const double turn = -(gx * mesh_.edge_nx[e] + gy * mesh_.edge_ny[e]) / (1.0 + gx * gx + gy * gy);
     flux_[static_cast<std::size_t>(e) * NC + Model::momentum_x] += share * turn * gx;
     flux_[static_cast<std::size_t>(e) * NC + Model::momentum_y] += share * turn * gy;
   }

@@ -132,3 +132,39 @@ TEST(TerrainFlow, AStreamKeepsItsEnergyOverTheBedsKinks) {
   s.primitive(c, P);
   EXPECT_NEAR(s.slope(c).surface_speed(P[1], P[2]) / std::sqrt(u0 * u0 + 2 * g * drop), 1.0, 0.005);
 }
+
+TEST(TerrainFlow, ALayerSlidingPastAWallIsNotPushedAlongIt) {
+  // A layer slides down a 40 degree plane (Coulomb 24 degrees) past a block raised 0.2 m into the
+  // DEM, its side walls one triangle wide (a slope of about 10 across, 84 degrees). The pressure
+  // through an edge between the plane and a wall acts in the plane of their mean bed gradient,
+  // p (n - c² (grad b . n) grad b) with that gradient's c² (Solver::add_terrain_pressure); with
+  // the two cells' mean c² instead its projector had an eigenvalue of -6.7 there, and the layer
+  // beside the walls was driven along them at twice the speed of the layer away from them
+  // (measured: 3.73 against 1.44 m/s at 0.45 s; now 1.439 against 1.442).
+  const double slope = std::tan(40 * deg);
+  auto bed = [&](double x, double y) {
+    return -slope * x + (std::abs(y) < 0.1 && x > 0.55 && x < 0.75 ? 0.2 : 0.0);
+  };
+  const Mesh m = terrain_rectangle(0, 1.5, -0.4, 0.4, 0.02, bed);
+  DryModel::Parameters p;
+  p.basal_friction_angle = 24 * deg;
+  SchemeOptions o;
+  o.wet_dry_reconstruction = false;
+  Solver<DryModel> s(m, ChuteProfile(), DryModel(p), o, test::walls_and_outflow(m));
+  for (int c = 0; c < m.n_cells; ++c) {
+    const double P[3] = {m.centroid_x[c] > 0.1 && m.centroid_x[c] < 0.45 ? 0.02 / std::cos(40 * deg) : 0.0, 0.0, 0.0};
+    s.set_primitive(c, P);
+  }
+  while (s.time < 0.45) s.step(0.45 - s.time);
+  double beside = 0.0, away = 0.0;  // the fastest plan speed of the layer there
+  for (int c = 0; c < m.n_cells; ++c) {
+    double P[3];
+    s.primitive(c, P);
+    if (P[0] < 1e-3) continue;
+    const double x = m.centroid_x[c], y = std::abs(m.centroid_y[c]), speed = std::hypot(P[1], P[2]);
+    if (x > 0.55 && x < 0.95 && y > 0.1 && y < 0.16) beside = std::max(beside, speed);
+    if (x > 0.55 && x < 0.95 && y > 0.25 && y < 0.35) away = std::max(away, speed);
+  }
+  ASSERT_GT(away, 1.0);  // it slides
+  EXPECT_LT(beside, 1.1 * away);
+}
