@@ -42,17 +42,20 @@ void Solver<Model>::add_terrain_pressure(const int* edges, int count) {
                                                geo_.gp_cos[static_cast<std::size_t>(e) * geo_.gauss_points + g], rest_preserving);
       share += (geo_.gauss_points == 1 ? 1.0 : geo_.gauss_w[g]) * p;
     }
-    // the edge's direction m - n = -c² (grad b . n) grad b, with the mean bed gradient of its two
-    // cells and the c² = 1 / (1 + |grad b|²) of that gradient: the projector's eigenvalue along it,
-    // 1 - c² |grad b|² = c², stays in (0, 1] (with the cells' mean c² it would not: between a
-    // 40° incline and a wall of slope 17 it is -20, a pressure that pulls)
-    const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1];
+    // the edge's direction m - n = -c² (grad b . n) grad b: the mean of its two cells' own, each
+    // with its c² = 1 / (1 + |grad b|²), so a mean of two tangent projectors, whose eigenvalues
+    // lie in [0, 1]. (The mean gradient's projector is the plane of neither cell: between an
+    // incline and a wall it turns the pressure along the edge, and films on a dam's top beside
+    // its walls reached 40 m/s; with the cells' mean c² in it, its eigenvalue along the
+    // gradient fell to -20, a pressure that pulls. docs/terrain.md.)
+    const int l = mesh_.edge_cells[e][0], r = mesh_.edge_cells[e][1] >= 0 ? mesh_.edge_cells[e][1] : l;
     const auto& gl = mesh_.cell_bed_gradient[l];
-    const auto& gr = mesh_.cell_bed_gradient[r >= 0 ? r : l];
-    const double gx = 0.5 * (gl[0] + gr[0]), gy = 0.5 * (gl[1] + gr[1]);
-    const double turn = -(gx * mesh_.edge_nx[e] + gy * mesh_.edge_ny[e]) / (1.0 + gx * gx + gy * gy);
-    flux_[static_cast<std::size_t>(e) * NC + Model::momentum_x] += share * turn * gx;
-    flux_[static_cast<std::size_t>(e) * NC + Model::momentum_y] += share * turn * gy;
+    const auto& gr = mesh_.cell_bed_gradient[r];
+    const double nx = mesh_.edge_nx[e], ny = mesh_.edge_ny[e];
+    const double turn_l = -geo_.slope[l].cos_zeta * (gl[0] * nx + gl[1] * ny);  // (cos_zeta: c² on a terrain)
+    const double turn_r = -geo_.slope[r].cos_zeta * (gr[0] * nx + gr[1] * ny);
+    flux_[static_cast<std::size_t>(e) * NC + Model::momentum_x] += share * 0.5 * (turn_l * gl[0] + turn_r * gr[0]);
+    flux_[static_cast<std::size_t>(e) * NC + Model::momentum_y] += share * 0.5 * (turn_l * gl[1] + turn_r * gr[1]);
   }
 }
 

@@ -136,11 +136,11 @@ TEST(TerrainFlow, AStreamKeepsItsEnergyOverTheBedsKinks) {
 TEST(TerrainFlow, ALayerSlidingPastAWallIsNotPushedAlongIt) {
   // A layer slides down a 40 degree plane (Coulomb 24 degrees) past a block raised 0.2 m into the
   // DEM, its side walls one triangle wide (a slope of about 10 across, 84 degrees). The pressure
-  // through an edge between the plane and a wall acts in the plane of their mean bed gradient,
-  // p (n - c² (grad b . n) grad b) with that gradient's c² (Solver::add_terrain_pressure); with
-  // the two cells' mean c² instead its projector had an eigenvalue of -6.7 there, and the layer
-  // beside the walls was driven along them at twice the speed of the layer away from them
-  // (measured: 3.73 against 1.44 m/s at 0.45 s; now 1.439 against 1.442).
+  // through an edge between the plane and a wall acts along the mean of the two cells' tangent
+  // projections of its normal (Solver::add_terrain_pressure); with the projector of their mean
+  // gradient and the two cells' mean c² its eigenvalue was -6.7 there, and the layer beside the
+  // walls was driven along them (measured: 3.73 against 1.44 m/s away from them at 0.45 s; now
+  // 1.439 against 1.441).
   const double slope = std::tan(40 * deg);
   auto bed = [&](double x, double y) {
     return -slope * x + (std::abs(y) < 0.1 && x > 0.55 && x < 0.75 ? 0.2 : 0.0);
