@@ -99,9 +99,6 @@ class Run {
     if (Ranks::size() > 1 && sc_.numerics.time_levels > 1)
       throw InputError(sc_.file, "numerics.time_levels",
                        "local time steps run on one rank (expected 1 for a run on " + std::to_string(Ranks::size()) + " ranks)");
-    if (dist_ && (sc_.site || sc_.kinetic_energy_stop > 0.0))
-      throw InputError(sc_.file, sc_.site ? "[terrain]" : "[time] kinetic_energy_stop",
-                       "runs on one rank (expected a run without mpirun, or with -n 1)");
     if (sc_.site && !(model_.force_density() > 0.0))
       throw InputError(sc_.file, "[model] bulk_density",
                        "missing: a terrain run's peak pressure map (ppr, rho |u|^2) needs the flow's density (expected kg/m^3, e.g. 200 for snow)");
@@ -605,10 +602,12 @@ class Run {
   // [time] kinetic_energy_stop (AvaFrame's rule): once the kinetic energy falls below the
   // fraction of its peak so far, the run ends here, with an output of this state (unless the
   // step just wrote one) and a checkpoint. True: it ends.
+  // (Distributed: the root's step statistics are the whole mesh's; it decides, every rank follows.)
   bool kinetic_energy_stops(bool just_written) {
     if (!(sc_.kinetic_energy_stop > 0.0)) return false;
     peak_kinetic_energy_ = std::max(peak_kinetic_energy_, step_stats_.ke);
-    if (!(step_stats_.ke < sc_.kinetic_energy_stop * peak_kinetic_energy_)) return false;
+    const bool below = root_ && step_stats_.ke < sc_.kinetic_energy_stop * peak_kinetic_energy_;
+    if (!(dist_ ? Ranks::max(static_cast<int>(below)) != 0 : below)) return false;
     if (!just_written) write_output();
     write_checkpoint_file(schedule_.size());
     sum_.kinetic_energy_stop_time = solver_->time;

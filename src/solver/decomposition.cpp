@@ -197,7 +197,7 @@ void mesh_fields(Io& io, M& m) {
   io(m.source), io(m.node_x), io(m.node_y), io(m.node_b), io(m.n_cells), io(m.cell_nodes), io(m.cell_edges);
   io(m.cell_neighbors), io(m.area), io(m.centroid_x), io(m.centroid_y), io(m.inradius), io(m.cell_bed);
   io(m.cell_bed_gradient), io(m.n_edges), io(m.edge_cells), io(m.edge_nodes), io(m.edge_length), io(m.edge_nx);
-  io(m.edge_ny), io(m.edge_boundary), io(m.boundary_names), io(m.cell_region), io(m.region_names);
+  io(m.edge_ny), io(m.edge_boundary), io(m.boundary_names), io(m.cell_region), io(m.region_names), io(m.plan_view);
 }
 template <class Io, class R>
 void region_fields(Io& io, R& r) {

@@ -5,6 +5,7 @@
 # and summaries byte for byte, and the last output: on 2 ranks gathered (--gather-output) the
 # same bytes, on 3 and 4 its .pvtu's pieces the same cells and fields (pieces_check.py); the
 # .pvd of pieces opens in ParaView. The flume's probes on 3 ranks are the serial run's.
+# A terrain scene (avaKot at 20 m) on 2 and 3 ranks to its kinetic-energy stop: the serial bits.
 # They repartition as the flow moves; the static partition and 2 ranks of 2 OpenMP threads give
 # the serial bits too; a 3-rank checkpoint continues on 2 ranks to the serial run's bits. A run
 # that breaks down ends every rank with exit 3 and one diagnosis, the serial one; SIGTERM to the
@@ -61,6 +62,29 @@ for scene in chute_dam_dry:0.3 chute_wedge_wet:0.15; do
       fi
     done
   done
+done
+
+# A terrain scene (avaKot at 20 m, to its kinetic-energy stop at 10 % of the peak, which the
+# root decides for every rank) on 2 and 3 ranks: the serial run's checkpoint, diagnostics, maps,
+# summary and GeoTIFFs, and the same stop
+terrain=("$src/scenes/terrain_avakot.toml" --quiet --threads 1 --set terrain.size=20 --set terrain.release_size=10
+  --set time.output_interval=50 --set time.kinetic_energy_stop=0.1)
+"$granfv" run "${terrain[@]}" --out "$work/terrain.serial" > "$work/terrain.serial.log" 2>&1 || no "terrain serial: $(cat "$work/terrain.serial.log")"
+for n in 2 3; do
+  "${mpirun[@]}" -n $n "$granfv" run "${terrain[@]}" --out "$work/terrain.$n" > "$work/terrain.$n.log" 2>&1
+  code=$?
+  [ $code -eq 0 ] && /usr/bin/python3 "$src/tests/mpi/same_checkpoint.py" "$work/terrain.serial/terrain_avakot.ckpt" \
+    "$work/terrain.$n/terrain_avakot.ckpt" > /dev/null && ok || no "terrain on $n ranks (exit $code): not the serial bits: $(tail -3 "$work/terrain.$n.log")"
+  for f in "$work"/terrain.serial/*.csv "$work"/terrain.serial/*.tif "$work/terrain.serial/terrain_avakot_maps.vtu"; do
+    b=$(basename "$f")
+    if [ "$b" = terrain_avakot_diagnostics.csv ]; then
+      cmp -s <(cut -d, -f1-8 "$f") <(cut -d, -f1-8 "$work/terrain.$n/$b") && ok || no "terrain on $n ranks: $b differs"
+    else
+      cmp -s "$f" "$work/terrain.$n/$b" && ok || no "terrain on $n ranks: $b differs"
+    fi
+  done
+  [ "$(grep stopped "$work/terrain.serial.log")" = "$(grep stopped "$work/terrain.$n.log")" ] && grep -q stopped "$work/terrain.$n.log" &&
+    ok || no "terrain on $n ranks: not the serial run's stop"
 done
 
 # the outputs' forms: gathered on 2 ranks, pieces on 3 (one per rank), and the .pvd of pieces
