@@ -1,6 +1,7 @@
 // The dry model on a plan-view terrain (docs/terrain.md, "The equations"): a uniform layer on a
 // plane given as a DEM follows the inclined chute's equations to round-off, along the steepest
-// descent whatever the plane's azimuth; a pile whose surface is flatter than its friction angle stays at rest in a bowl.
+// descent whatever the plane's azimuth; a pile whose surface is flatter than its friction angle
+// stays at rest in a bowl; a layer sliding past a wall in the DEM is not pushed along it.
 #include <gtest/gtest.h>
 
 #include <cmath>
