@@ -53,6 +53,12 @@ add_test(NAME chute_as_terrain COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tool
          --granfv $<TARGET_FILE:granfv> --work ${CMAKE_CURRENT_BINARY_DIR}/chute_as_terrain --size 0.012
          --chute-sizes 0.024,0.008 --threads 1 --tolerance 0.024)
 set_tests_properties(chute_as_terrain PROPERTIES LABELS verification)
+# and with the dam as DEM relief: within one coarse chute cell too (the pressure turned with the
+# cells' mean c² sent the front 534 mm ahead)
+add_test(NAME chute_as_terrain_dam COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/chute_as_terrain.py --dam
+         --granfv $<TARGET_FILE:granfv> --work ${CMAKE_CURRENT_BINARY_DIR}/chute_as_terrain_dam --size 0.012
+         --chute-sizes 0.024,0.008 --threads 1 --tolerance 0.024)
+set_tests_properties(chute_as_terrain_dam PROPERTIES LABELS verification)
 
 # Every shipped scene, shortened, against stored norms (tests/regression/regression.py states the policy)
 add_test(NAME regression COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression.py $<TARGET_FILE:granfv> ${CMAKE_SOURCE_DIR})
