@@ -24,7 +24,6 @@ import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
-import vtk
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plot_fields  # noqa: E402
@@ -170,13 +169,14 @@ def chute_state(path):
 
 
 def terrain_state(path):
+    """Plan centroids (X, Y), plan areas, slope-normal thickness c h."""
     pts, cells, f, _ = plot_fields.read(path)
     p = pts[cells]
     e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
     normal = np.cross(e1, e2)
     plan = 0.5 * np.abs(normal[:, 2])
     cos_slope = np.abs(normal[:, 2]) / np.linalg.norm(normal, axis=1)  # c, the normal's vertical part
-    return p.mean(axis=1)[:, :2], plan, f["h"] * cos_slope, cos_slope
+    return p.mean(axis=1)[:, :2], plan, f["h"] * cos_slope
 
 
 def extent(c, h, depth):
@@ -218,18 +218,9 @@ def main():
           f" {'diff mm':>7s} | {'half-width':>10s} {'terrain':>8s} {'diff mm':>7s} | {'L1 of h':>8s}")
     for t in TIMES:
         cc, ca, ch, on_dam = chute_state(chute_runs[t])
-        tc, ta, th, tcos = terrain_state(terrain_runs[t])
+        tc, ta, th = terrain_state(terrain_runs[t])
         ce, te = extent(cc, ch, a.depth), extent(tc, th, a.depth)
-        # the terrain's cells averaged onto the chute's (area-weighted, by centroid)
-        loc = vtk.vtkCellLocator()
-        grid = chute_flat(chute_runs[t])
-        loc.SetDataSet(grid)
-        loc.BuildLocator()
-        owner = np.array([loc.FindCell((x, y, 0.0)) for x, y in tc])
-        inside = owner >= 0
-        mass = np.bincount(owner[inside], weights=(th * ta)[inside], minlength=len(ch))
-        cover = np.bincount(owner[inside], weights=ta[inside], minlength=len(ch))
-        href = np.where(cover > 0, mass / np.maximum(cover, 1e-300), 0.0)
+        href = plot_fields.average_onto(chute_runs[t], len(ch), tc, th, ta)  # the terrain onto the chute's cells
         off = ~on_dam
         l1 = float(np.sum(np.abs(ch - href)[off] * ca[off]) / np.sum((ch * ca)[off]))
         largest = max(largest, *(abs(te[i] - ce[i]) for i in range(3)))
@@ -240,18 +231,6 @@ def main():
     if a.tolerance is not None and not largest <= a.tolerance:
         print(f"FAIL: more than the tolerance, {1000 * a.tolerance:.1f} mm")
         sys.exit(1)
-
-
-def chute_flat(path):
-    r = vtk.vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    g = r.GetOutput()
-    points = g.GetPoints()
-    for i in range(points.GetNumberOfPoints()):
-        x, y, _ = points.GetPoint(i)
-        points.SetPoint(i, x, y, 0.0)
-    return g
 
 
 if __name__ == "__main__":

@@ -21,10 +21,10 @@ import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
-import vtk
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import chute_compare  # noqa: E402  (the VTU reader, physical cell areas)
+import plot_fields  # noqa: E402  (cells averaged onto another mesh's)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = os.path.join(ROOT, "scenes", "chute_dam_dry.toml")
@@ -69,20 +69,6 @@ def series(out):
     return {t: os.path.join(out, min(entries, key=lambda e: abs(e[0] - t))[1]) for t in TIMES}
 
 
-def flat_grid(path):
-    # the run's triangles projected onto the physical (X, Y) plane: the chute bends in the X-Z
-    # plane with X increasing, so the projection is one to one and a 2-D search finds the cell
-    r = vtk.vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    g = r.GetOutput()
-    points = g.GetPoints()
-    for i in range(points.GetNumberOfPoints()):
-        x, y, _ = points.GetPoint(i)
-        points.SetPoint(i, x, y, 0.0)
-    return g
-
-
 def front(c, h):
     wet = h > 1e-3
     return float(c[wet, 0].max()) if wet.any() else 0.0
@@ -92,15 +78,7 @@ def errors(run_vtu, ref_vtu):
     c, area, f = chute_compare.read(run_vtu)
     rc, rarea, rf = chute_compare.read(ref_vtu)
     h, rh = f["h"], rf["h"]
-    # the reference cells' centroids located in the run's cells
-    locator = vtk.vtkCellLocator()
-    locator.SetDataSet(flat_grid(run_vtu))
-    locator.BuildLocator()
-    owner = np.array([locator.FindCell((p[0], p[1], 0.0)) for p in rc])
-    inside = owner >= 0
-    mass = np.bincount(owner[inside], weights=(rh * rarea)[inside], minlength=len(h))
-    cover = np.bincount(owner[inside], weights=rarea[inside], minlength=len(h))
-    href = np.where(cover > 0, mass / np.maximum(cover, 1e-300), 0.0)
+    href = plot_fields.average_onto(run_vtu, len(h), rc, rh, rarea)  # the reference onto the run's cells
     err = np.abs(h - href) * area
     l1 = float(err.sum() / np.sum(href * area))
     # off the obstacle: the cells with a vertex on it differ in their bed between the meshes

@@ -31,6 +31,34 @@ def read(path):
     return pts, cells, fields, bed
 
 
+def flat_grid(path):
+    """The VTU's triangles projected onto the plane z = 0 (a chute's physical frame bends in the
+    X-Z plane with X increasing, a terrain's is a plan: the projection is one to one)."""
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    g = r.GetOutput()
+    points = g.GetPoints()
+    for i in range(points.GetNumberOfPoints()):
+        x, y, _ = points.GetPoint(i)
+        points.SetPoint(i, x, y, 0.0)
+    return g
+
+
+def average_onto(path, n_cells, centroids, values, areas):
+    """Cells of another mesh (their centroids' x, y, a value and an area each) averaged onto the
+    n_cells cells of the VTU at path, area-weighted by the cell that holds each centroid; 0 where
+    none falls."""
+    locator = vtk.vtkCellLocator()
+    locator.SetDataSet(flat_grid(path))
+    locator.BuildLocator()
+    owner = np.array([locator.FindCell((p[0], p[1], 0.0)) for p in centroids])
+    inside = owner >= 0
+    mass = np.bincount(owner[inside], weights=(values * areas)[inside], minlength=n_cells)
+    cover = np.bincount(owner[inside], weights=areas[inside], minlength=n_cells)
+    return np.where(cover > 0, mass / np.maximum(cover, 1e-300), 0.0)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("pvd")
